@@ -67,6 +67,8 @@ function(mpsph_area name)
   target_include_directories(mpsph_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
   target_compile_options(mpsph_${name} PRIVATE ${MPSPH_WARNINGS} PUBLIC ${MPSPH_OPT})
   target_include_directories(mpsph_${name} SYSTEM PUBLIC ${A_INCLUDES})
+  # Modules find their data tables (cooling, yields) here unless a parameter says otherwise.
+  target_compile_definitions(mpsph_${name} PRIVATE MPSPH_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
   target_link_libraries(mpsph_${name} PUBLIC ${A_LIBS})
   foreach(d ${A_DEPS})
     if(TARGET mpsph_${d})
@@ -92,8 +94,6 @@ mpsph_area(time DEPS core gravity sph)
 mpsph_area(sim DEPS core io domain tree gravity sph cooling starform chemistry feedback time
            LIBS PkgConfig::FFTW3)
 get_property(MPSPH_AREA_LIBS GLOBAL PROPERTY MPSPH_AREA_LIBS)
-# The simulation finds its data tables (cooling) here unless a parameter says otherwise.
-target_compile_definitions(mpsph_sim PRIVATE MPSPH_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 
 add_executable(mpsph src/apps/mpsph_main.cpp)
 target_link_libraries(mpsph PRIVATE ${MPSPH_AREA_LIBS})

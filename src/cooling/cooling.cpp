@@ -44,17 +44,18 @@ Cooling::Cooling(const CoolingTables& tables, const Units& units, WarningSink wa
   if (!warn_) {
     warn_ = [](const std::string& m) { std::cerr << "warning: " << m << '\n'; };
   }
-  // u = n_tot k T / ((γ-1) ρ) with n_tot = (x_e + x_t) n_H and n_H = X_H ρ / m_p.
-  const double log_k = std::log10(constants::hydrogen_mass_fraction * constants::boltzmann_cgs /
-                                  (constants::gamma_minus_1 * constants::proton_mass_g));
+  // u(T) by the code's one convention (Units::gas_u): every table node is at
+  // T >= 10^4 K, so u = k T / ((γ-1) μ_i m_p). The tables' own ionisation
+  // state enters only the rate, through n_e and n_t.
+  const double log_k = std::log10(constants::boltzmann_cgs /
+                                  (constants::gamma_minus_1 * constants::mu_ionised * constants::proton_mass_g));
   const std::size_t size = static_cast<std::size_t>(CoolingTables::n_metallicities) * kN;
   log_u_.resize(size);
   log_l_.resize(size);
   for (int j = 0; j < CoolingTables::n_metallicities; ++j) {
     for (int i = 0; i < kN; ++i) {
       const std::size_t at = static_cast<std::size_t>(j) * kN + static_cast<std::size_t>(i);
-      const double x_tot = exp10(tables.log_ne(j, i)) + exp10(tables.log_nt(j, i));
-      log_u_[at] = log_k + CoolingTables::log_t(i) + std::log10(x_tot);
+      log_u_[at] = log_k + CoolingTables::log_t(i);
       log_l_[at] = tables.log_ne(j, i) + tables.log_nt(j, i) + tables.log_lambda_n(j, i);
     }
   }
@@ -113,22 +114,6 @@ int Cooling::locate(const Blend& b, double log_u_cgs) {
     }
   }
   return lo;
-}
-
-double Cooling::log_t_from_log_u(const Blend& b, double log_u_cgs) const {
-  // Below 10^4 K the ionisation state is frozen at the first row.
-  if (log_u_cgs <= b.lu(0)) return CoolingTables::log_t_min + (log_u_cgs - b.lu(0));
-  const int i = locate(b, log_u_cgs);
-  const Cell c = cell(b, i);
-  return CoolingTables::log_t(i) + (log_u_cgs - c.lu0) / c.su;
-}
-
-double Cooling::log_u_from_log_t(const Blend& b, double log_t) const {
-  if (log_t <= CoolingTables::log_t_min) return b.lu(0) + (log_t - CoolingTables::log_t_min);
-  if (log_t >= CoolingTables::log_t_max) return b.lu(kN - 1) + (log_t - CoolingTables::log_t_max);
-  const double x = (log_t - CoolingTables::log_t_min) / CoolingTables::d_log_t;
-  const int i = std::min(static_cast<int>(x), kN - 2);
-  return b.lu(i) + (x - i) * (b.lu(i + 1) - b.lu(i));
 }
 
 double Cooling::cool(double u_old, double rho, double dt, double Z, double dudt_hydro) const {
@@ -204,26 +189,16 @@ double Cooling::timestep_limit(double u, double rho, double Z, double factor) co
   return factor * cooling_time(u, rho, Z);
 }
 
-double Cooling::temperature(double u, double Z) const {
+double Cooling::temperature(double u) const {
   if (!(u > 0)) throw Error("cooling: temperature of u = " + show(u) + " (must be positive)");
-  const Blend b = blend(Z);
-  return exp10(log_t_from_log_u(b, std::log10(u * units_.specific_energy_cgs())));
+  return units_.gas_temperature(u);
 }
 
-double Cooling::u_from_temperature(double T, double Z) const {
+double Cooling::u_from_temperature(double T) const {
   if (!(T > 0)) throw Error("cooling: u of T = " + show(T) + " K (must be positive)");
-  const Blend b = blend(Z);
-  return exp10(log_u_from_log_t(b, std::log10(T))) / units_.specific_energy_cgs();
+  return units_.gas_u(T);
 }
 
-double Cooling::mean_molecular_weight(double T, double Z) const {
-  const double u_cgs = u_from_temperature(T, Z) * units_.specific_energy_cgs();
-  return constants::boltzmann_cgs * T / (constants::gamma_minus_1 * constants::proton_mass_g * u_cgs);
-}
-
-double Cooling::u_floor(double Z) const {
-  const Blend b = blend(Z);
-  return exp10(b.lu(0)) / units_.specific_energy_cgs();
-}
+double Cooling::u_floor() const { return units_.gas_u(floor_temperature); }
 
 }  // namespace mpsph::cooling

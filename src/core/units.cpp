@@ -19,4 +19,15 @@ double Units::temperature_from_u(double u, double mu) const {
          constants::boltzmann_cgs;
 }
 
+double Units::gas_u(double T) const {
+  return u_from_temperature(T, T >= constants::ionisation_temperature ? constants::mu_ionised : constants::mu_neutral);
+}
+
+double Units::gas_temperature(double u) const {
+  const double t_ionised = temperature_from_u(u, constants::mu_ionised);
+  if (t_ionised >= constants::ionisation_temperature) return t_ionised;
+  const double t_neutral = temperature_from_u(u, constants::mu_neutral);
+  return t_neutral < constants::ionisation_temperature ? t_neutral : constants::ionisation_temperature;
+}
+
 }  // namespace mpsph

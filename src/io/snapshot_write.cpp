@@ -222,7 +222,8 @@ void write_snapshot(const std::filesystem::path& path, const ParticleStore& stor
       const std::size_t n = store.count(t);
       if (n == 0) continue;
       h5::Handle g = h5::create_group(file.id(), "PartType" + std::to_string(t));
-      for (const auto& f : output_fields()) {
+      for (const std::vector<OutputField>* table : {&output_fields(), &info.module_fields})
+      for (const auto& f : *table) {
         if (!(f.type_mask & (1u << t))) continue;
         const ColumnBase* col = nullptr;
         for (const ColumnBase* c : store.columns())

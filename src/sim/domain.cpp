@@ -13,6 +13,7 @@
 
 #include "mpsph/core/log.hpp"
 #include "mpsph/domain/exchange.hpp"
+#include "mpsph/gravity/softening.hpp"
 #include "mpsph/sim/simulation.hpp"
 #include "mpsph/sph/sph.hpp"
 #include "mpsph/time/steps.hpp"
@@ -29,16 +30,6 @@ void Simulation::distribute_initial_particles() {
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     store_.remove(all);
   }
-  refresh_softenings();
-}
-
-void Simulation::refresh_softenings() {
-  eps_.resize(store_.size());
-  hsoft_.resize(store_.size());
-  for (std::size_t i = 0; i < store_.size(); ++i) {
-    eps_[i] = eps_type_[store_.type()[i]];
-    hsoft_[i] = 2.8 * eps_[i];
-  }
 }
 
 time::Tick Simulation::next_sync_tick() const {
@@ -51,7 +42,7 @@ time::Tick Simulation::next_sync_tick() const {
 // often it is active.
 void Simulation::decompose_if_needed() {
   if (!distributed_) return;
-  ScopedTimer timer(timers_, t_domain_);
+  const auto timer = timed(Area::domain);
   const auto& pos = store_.pos();
   std::vector<double> cost(store_.size());
   for (std::size_t i = 0; i < cost.size(); ++i) {
@@ -67,27 +58,27 @@ void Simulation::decompose_if_needed() {
   for (std::size_t i = 0; i < dest.size(); ++i) dest[i] = decomp_.owner(pos[i]);
   const domain::ExchangeStats st = domain::exchange_particles(store_, dest, comm_);
   moved_ = comm_.sum(st.sent);
-  if (st.sent || st.received) refresh_softenings();
+  if (st.sent || st.received) on_store_changed();
 }
 
 void Simulation::assemble_replica() {
-  ScopedTimer timer(timers_, t_comm_);
+  const auto timer = timed(Area::communication);
   replica_.assemble(store_, world_, comm_);
   w_active_ = replica_.to_world(active_);
   w_active_gas_ = replica_.to_world(active_gas_);
   w_hsoft_.resize(world_.size());
-  for (std::size_t i = 0; i < world_.size(); ++i) w_hsoft_[i] = 2.8 * eps_type_[world_.type()[i]];
+  for (std::size_t i = 0; i < world_.size(); ++i) w_hsoft_[i] = gravity::spline_support(eps_type_[world_.type()[i]]);
 }
 
 // Densities, h and pressures of every rank's active gas into every replica.
 void Simulation::share_active_gas() {
   if (!distributed_) return;
-  ScopedTimer timer(timers_, t_comm_);
+  const auto timer = timed(Area::communication);
   replica_.share(world_, w_active_gas_, w_active_gas_, world_, comm_);
 }
 
 void Simulation::share_new_steps() {
-  ScopedTimer timer(timers_, t_comm_);
+  const auto timer = timed(Area::communication);
   replica_.share(store_, active_gas_, w_active_gas_, world_, comm_);
 }
 
@@ -97,10 +88,10 @@ void Simulation::collect_forces() {
   if (!distributed_) return;
   {
     // Waiting here is the load imbalance of the force loops.
-    ScopedTimer timer(timers_, t_wait_);
+    const auto timer = timed(Area::imbalance);
     comm_.barrier();
   }
-  ScopedTimer timer(timers_, t_comm_);
+  const auto timer = timed(Area::communication);
   replica_.pull(world_, active_, store_);
 }
 
@@ -109,7 +100,7 @@ void Simulation::collect_forces() {
 // limiter only knew this rank's active set), restricted to this rank's
 // particles and turned into local indices.
 void Simulation::merge_wake_lists(sph::LimiterResult& lim) {
-  ScopedTimer timer(timers_, t_comm_);
+  const auto timer = timed(Area::communication);
   std::vector<double> want(world_.n_gas(), std::numeric_limits<double>::infinity());
   for (std::size_t k = 0; k < lim.wake.size(); ++k) want[lim.wake[k]] = std::min(want[lim.wake[k]], lim.wake_dt[k]);
   MPI_Allreduce(MPI_IN_PLACE, want.data(), int(want.size()), MPI_DOUBLE, MPI_MIN, comm_.raw());
@@ -136,7 +127,7 @@ void Simulation::reorder_local_along_curve() {
   std::vector<std::size_t> order(kv.size());
   for (std::size_t k = 0; k < kv.size(); ++k) order[k] = kv[k].second;
   store_.permute(order);
-  refresh_softenings();
+  on_store_changed();
   for (std::size_t i = 0; i < store_.size(); ++i) active_[i] = i;
   for (std::size_t i = 0; i < active_gas_.size(); ++i) active_gas_[i] = i;
   build_tree(/*store_permuted=*/true);

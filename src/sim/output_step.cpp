@@ -22,7 +22,48 @@ std::string fmt(const char* f, double x) {
   std::snprintf(buf, sizeof buf, f, x);
   return buf;
 }
+
+// The Simulation's own energy.txt columns, in order: the one place their
+// names, units and print formats are written. Module columns follow them.
+struct EnergyColumn {
+  const char* name;
+  const char* unit;
+  const char* format;
+  double (*value)(const Energies&);
+};
+constexpr EnergyColumn kEnergyColumns[] = {
+    {"kinetic", "energy", "%.12e", [](const Energies& e) { return e.kinetic; }},
+    {"thermal", "energy", "%.12e", [](const Energies& e) { return e.thermal; }},
+    {"potential", "energy", "%.12e", [](const Energies& e) { return e.potential; }},
+    {"total", "energy", "%.12e", [](const Energies& e) { return e.total(); }},
+    {"px", "momentum", "%.6e", [](const Energies& e) { return e.momentum[0]; }},
+    {"py", "momentum", "%.6e", [](const Energies& e) { return e.momentum[1]; }},
+    {"pz", "momentum", "%.6e", [](const Energies& e) { return e.momentum[2]; }},
+    {"Lx", "angular_momentum", "%.6e", [](const Energies& e) { return e.angular_momentum[0]; }},
+    {"Ly", "angular_momentum", "%.6e", [](const Energies& e) { return e.angular_momentum[1]; }},
+    {"Lz", "angular_momentum", "%.6e", [](const Energies& e) { return e.angular_momentum[2]; }},
+    {"radiated", "energy", "%.12e", [](const Energies& e) { return e.radiated; }},
+    {"total+radiated", "energy", "%.12e", [](const Energies& e) { return e.total_with_radiated(); }},
+    {"decoupling_unbalanced", "energy", "%.6e", [](const Energies& e) { return e.decoupling_unbalanced; }},
+    {"density_renewal", "energy", "%.6e", [](const Energies& e) { return e.density_renewal; }},
+};
 }  // namespace
+
+std::string Simulation::energy_header() const {
+  std::string names = "# time", units = "# units: time=code_time";
+  for (const EnergyColumn& c : kEnergyColumns) {
+    names += std::string(" ") + c.name;
+    units += std::string(" ") + c.name + "=" + c.unit;
+  }
+  for (const auto& m : modules_)
+    for (const LogColumn& c : m->energy_columns()) {
+      names += " " + c.name;
+      units += " " + c.name + "=" + c.unit;
+    }
+  return names + "\n" + units +
+         " (code units: energy = UnitMass UnitVelocity^2, momentum = UnitMass UnitVelocity, "
+         "angular_momentum = UnitMass UnitLength UnitVelocity)";
+}
 
 Energies Simulation::energies() {
   Energies e;
@@ -43,7 +84,7 @@ Energies Simulation::energies() {
       e.thermal += m[i] * sph::u_from_entropy(a[i], rho[i], sph_.gamma);
   }
   if (gravity_on_) {
-    ScopedTimer timer(timers_, t_gravity_);
+    const auto timer = timed(Area::gravity);
     std::vector<std::size_t> all(store_.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     if (distributed_) assemble_replica();
@@ -64,6 +105,8 @@ Energies Simulation::energies() {
   e.density_renewal = density_renewal_;
   for (double* q : {&e.kinetic, &e.thermal, &e.potential, &e.radiated, &e.decoupling_unbalanced, &e.density_renewal})
     *q = comm_.sum(*q);
+  for (const auto& m : modules_)
+    for (const LogColumn& c : m->energy_columns()) e.module_columns.push_back(comm_.sum(c.value()));
   for (int k = 0; k < 3; ++k) {
     e.momentum[k] = comm_.sum(e.momentum[k]);
     e.angular_momentum[k] = comm_.sum(e.angular_momentum[k]);
@@ -73,35 +116,19 @@ Energies Simulation::energies() {
 
 void Simulation::write_energy_line() {
   const Energies e = energies();
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "%.10g %.12e %.12e %.12e %.12e %.6e %.6e %.6e %.6e %.6e %.6e %.12e %.12e %.6e %.6e",
-                time(),
-                e.kinetic, e.thermal, e.potential, e.total(), e.momentum[0], e.momentum[1], e.momentum[2],
-                e.angular_momentum[0], e.angular_momentum[1], e.angular_momentum[2], e.radiated,
-                e.total_with_radiated(), e.decoupling_unbalanced, e.density_renewal);
-  energy_log_.line(buf);
+  std::string line = fmt("%.10g", time());
+  for (const EnergyColumn& c : kEnergyColumns) line += " " + fmt(c.format, c.value(e));
+  for (double v : e.module_columns) line += " " + fmt("%.12e", v);
+  energy_log_.line(line);
 }
 
 void Simulation::write_snapshot(const std::string& label) {
-  ScopedTimer timer(timers_, t_io_);
+  const auto timer = timed(Area::io);
   if (hydro_on_) {
     const sph::GasState g = sph::bind_gas(store_);
     for (std::size_t i = 0; i < g.n; ++i) g.u[i] = sph::u_from_entropy(g.entropy[i], g.rho[i], sph_.gamma);
-    if (cooling_) {
-      // The table's own ionisation state at each particle's temperature.
-      const auto& z = store_.get<double>("Metallicity");
-      auto& ne = store_.get<double>("ElectronAbundance");
-      double* tcool = store_.has("CoolingTime") ? store_.get<double>("CoolingTime").data() : nullptr;
-      for (std::size_t i = 0; i < g.n; ++i) {
-        const double logt = std::clamp(std::log10(cooling_->temperature(g.u[i], z[i])),
-                                       cooling::CoolingTables::log_t_min, cooling::CoolingTables::log_t_max);
-        const double feh = std::clamp(cooling::Cooling::feh_from_metallicity(z[i]),
-                                      cooling::CoolingTables::feh_nodes.front(), cooling::CoolingTables::feh_nodes.back());
-        ne[i] = cooling_tables_->ne_over_nh(logt, feh);
-        if (tcool) tcool[i] = std::min(cooling_->cooling_time(g.u[i], g.rho[i], z[i]), 1e30);
-      }
-    }
   }
+  for (const auto& m : modules_) m->prepare_output(store_);
   char name[64];
   std::snprintf(name, sizeof name, "%s_%03d.hdf5", params_.get_string("SnapshotFileBase").c_str(), snapshot_number_);
   const std::filesystem::path path = label == "crash" ? out_dir_ / crash_name() : out_dir_ / name;
@@ -112,12 +139,15 @@ void Simulation::write_snapshot(const std::string& label) {
   info.params = &params_;
   info.config["GRAVITY"] = gravity_on_ ? (grav_.quadrupole ? "tree-quadrupole" : "tree-monopole") : "off";
   info.config["HYDRO"] = hydro_on_ ? "entropy-sph" : "off";
-  info.config["COOLING"] = cooling_ ? "sutherland-dopita-1993" : "off";
-  info.flag_cooling = cooling_ ? 1 : 0;
-  info.config["STARFORMATION"] = "off";
-  info.config["FEEDBACK"] = "off";
-  info.config["CHEMISTRY"] = "off";
   info.config["MULTIPHASE"] = decoupling_.on ? "entropy-decoupling" : "off";
+  // Every module kind's entry, "off" unless its module is on.
+  for (const char* key : {"COOLING", "STARFORMATION", "FEEDBACK", "CHEMISTRY"}) info.config[key] = "off";
+  for (const auto& m : modules_) {
+    const auto [key, value] = m->config();
+    info.config[key] = value;
+    for (OutputField& f : m->output_fields()) info.module_fields.push_back(std::move(f));
+  }
+  info.flag_cooling = cooling_ ? 1 : 0;
   if (!distributed_) {
     if (comm_.root()) io::write_snapshot(path, store_, info);
   } else if (label == "crash") {

@@ -5,47 +5,16 @@
 namespace mpsph::sim {
 
 namespace {
-
 constexpr double kInf = 1e300;
+using param::choice;
+using param::dbl;
+using param::flag;
+using param::integer;
+using param::text;
+}  // namespace
 
-ParamSpec num(const char* name, ParamType t, std::optional<std::string> def, double lo, double hi, const char* unit,
-              const char* help, const char* module) {
-  ParamSpec s;
-  s.name = name;
-  s.type = t;
-  s.default_value = std::move(def);
-  s.min = lo;
-  s.max = hi;
-  s.unit = unit;
-  s.help = help;
-  s.module = module;
-  return s;
-}
-ParamSpec dbl(const char* name, std::optional<std::string> def, double lo, double hi, const char* unit,
-              const char* help, const char* module) {
-  return num(name, ParamType::Double, std::move(def), lo, hi, unit, help, module);
-}
-ParamSpec integer(const char* name, std::optional<std::string> def, double lo, double hi, const char* help,
-                  const char* module) {
-  return num(name, ParamType::Int, std::move(def), lo, hi, "", help, module);
-}
-ParamSpec flag(const char* name, const char* def, const char* help, const char* module) {
-  return num(name, ParamType::Bool, std::string(def), 0, 1, "", help, module);
-}
-ParamSpec text(const char* name, ParamType t, std::optional<std::string> def, const char* help,
-               const char* module) {
-  return num(name, t, std::move(def), -kInf, kInf, "", help, module);
-}
-ParamSpec choice(const char* name, const char* def, std::vector<std::string> choices, const char* help,
-                 const char* module) {
-  ParamSpec s = text(name, ParamType::Enum, std::string(def), help, module);
-  s.choices = std::move(choices);
-  return s;
-}
-
-ParameterRegistry build() {
+void declare_simulation_parameters(ParameterRegistry& r) {
   using P = ParamType;
-  ParameterRegistry r;
   // --- files and outputs
   r.add(text("InitCondFile", P::Path, std::nullopt, "initial conditions (HDF5, or GADGET-2 binary format 1)", "files"));
   r.add(text("OutputDir", P::Path, std::nullopt, "folder for snapshots and logs (created if missing)", "files"));
@@ -113,20 +82,6 @@ ParameterRegistry build() {
   r.add(flag("DecouplingOn", "0", "multiphase decoupling: a gas particle ignores neighbours with entropy below its own / DecouplingAlpha unless the pair is in a shock", "multiphase"));
   r.add(dbl("DecouplingAlpha", std::string("50"), 1, kInf, "", "entropy ratio alpha above which neighbours are decoupled (A_i > alpha A_j)", "multiphase"));
   r.add(choice("DecouplingShockTest", "abs", {"abs", "literal"}, "shock test keeping pairs coupled: abs = decouple only if the approach speed abs(w_ij) < c_ij; literal = mu_ij < c_ij as printed (always true for approaching pairs)", "multiphase"));
-  // --- cooling
-  r.add(flag("CoolingOn", "0", "radiative cooling (Sutherland & Dopita 1993 CIE tables, none below 1e4 K)", "cooling"));
-  r.add(text("CoolingTableDir", P::Path, std::string(""), "folder of the SD93 tables (empty: the data/cooling/sd93 of this source tree)", "cooling"));
-  r.add(dbl("CoolingTimestepFactor", std::string("0"), 0, kInf, "", "if > 0, limit dt to this fraction of the cooling time (GADGET: off)", "cooling"));
-  r.add(dbl("InitialMetallicity", std::string("0"), 0, 1, "", "metal mass fraction Z of gas whose ICs carry no Metallicity", "cooling"));
-  r.add(flag("OutputCoolingTime", "0", "write CoolingTime into snapshots", "cooling"));
-  return r;
-}
-
-}  // namespace
-
-const ParameterRegistry& parameter_registry() {
-  static const ParameterRegistry reg = build();
-  return reg;
 }
 
 }  // namespace mpsph::sim

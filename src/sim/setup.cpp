@@ -8,8 +8,7 @@
 #include "mpsph/core/constants.hpp"
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/log.hpp"
-#include "mpsph/cooling/cooling.hpp"
-#include "mpsph/cooling/tables.hpp"
+#include "mpsph/gravity/softening.hpp"
 #include "mpsph/io/snapshot.hpp"
 #include "mpsph/sim/hydro_calls.hpp"
 #include "mpsph/sim/simulation.hpp"
@@ -17,12 +16,39 @@
 
 namespace mpsph::sim {
 
-Simulation::Simulation(const ParameterSet& params, const Comm& comm) : params_(params), comm_(comm) {
+Simulation::Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules)
+    : params_(params), comm_(comm) {
   distributed_ = comm_.size() > 1;
   read_parameters();
   read_initial_conditions();
   add_fields();
+  create_modules(modules);
   if (distributed_) distribute_initial_particles();
+  on_store_changed();
+}
+
+// Each kind builds its module if the parameters switch it on; the step
+// calls those it knows by name through the typed pointers.
+void Simulation::create_modules(const ModuleCatalog& catalog) {
+  const ModuleSetup setup{params_, store_, units_, comm_};
+  for (const ModuleKind& kind : catalog.kinds())
+    if (std::unique_ptr<Module> m = kind.create(setup)) modules_.push_back(std::move(m));
+  for (const auto& m : modules_)
+    if (auto* c = dynamic_cast<cooling::CoolingModule*>(m.get())) cooling_ = c;
+}
+
+void Simulation::on_store_changed() {
+  eps_.resize(store_.size());
+  hsoft_.resize(store_.size());
+  for (std::size_t i = 0; i < store_.size(); ++i) {
+    eps_[i] = eps_type_[store_.type()[i]];
+    hsoft_[i] = gravity::spline_support(eps_[i]);
+  }
+  if (hydro_on_) {
+    all_gas_ = sph::all_gas(store_);
+    dt_gas_.assign(store_.n_gas(), 0.0);
+  }
+  for (const auto& m : modules_) m->on_store_changed(store_);
 }
 
 void Simulation::read_parameters() {
@@ -112,9 +138,8 @@ void Simulation::read_initial_conditions() {
   }
   if (store_.size() == 0) throw Error(p.get_string("InitCondFile") + ": the ICs contain no particles");
 
-  // Softening per particle from its type's class (GADGET-4 parameter names).
-  eps_.resize(store_.size());
-  hsoft_.resize(store_.size());
+  // Softening of each type from its class (GADGET-4 parameter names); the
+  // per-particle arrays follow the store (on_store_changed).
   auto& eps_type = eps_type_;
   for (int t = 0; t < kNumTypes; ++t) {
     if (store_.count(t) == 0) continue;
@@ -129,42 +154,22 @@ void Simulation::read_initial_conditions() {
       throw Error(p.source() + ": SofteningMaxPhysClass" + std::to_string(c) +
                   ": in non-comoving runs it must equal SofteningComovingClass" + std::to_string(c) + " (or be 0)");
   }
-  for (std::size_t i = 0; i < store_.size(); ++i) {
-    eps_[i] = eps_type[store_.type()[i]];
-    hsoft_[i] = 2.8 * eps_[i];
-  }
   hydro_on_ = store_.n_gas() > 0;
   if (hydro_on_) {
     if (const double T = p.get_double("InitGasTemp"); T > 0) {
-      auto& u = store_.get<double>("InternalEnergy");
-      const double mu = T >= 1e4 ? constants::mu_ionised : constants::mu_neutral;
-      std::fill(u.begin(), u.end(), units_.u_from_temperature(T, mu));
+      auto& u = store_.get<double>(sph::field::internal_energy);
+      std::fill(u.begin(), u.end(), units_.gas_u(T));
     }
     sph_.mean_gas_mass = sph::mean_gas_mass(store_);
     const double eps_gas = eps_type[0];
     sph_.min_hsml = p.get_double("MinGasHsmlFractional") * eps_gas;
-  }
-  if (p.get_bool("CoolingOn")) {
-    if (!hydro_on_) throw Error(p.source() + ": CoolingOn: the ICs hold no gas to cool");
-    std::filesystem::path dir = p.get_string("CoolingTableDir");
-    if (dir.empty()) dir = std::filesystem::path(MPSPH_DATA_DIR) / "cooling" / "sd93";
-    cooling_tables_ = std::make_unique<cooling::CoolingTables>(cooling::CoolingTables::load(dir));
-    cooling_ = std::make_unique<cooling::Cooling>(*cooling_tables_, units_,
-                                                  [](const std::string& w) { log::warn(w); });
-    cooling_dt_factor_ = p.get_double("CoolingTimestepFactor");
-    if (!store_.has("Metallicity")) {
-      auto& z = store_.add<double>("Metallicity", Family::Gas);
-      std::fill(z.begin(), z.end(), p.get_double("InitialMetallicity"));
-    }
-    store_.add<double>("ElectronAbundance", Family::Gas);
-    if (p.get_bool("OutputCoolingTime")) store_.add<double>("CoolingTime", Family::Gas);
   }
   if (!gravity_on_ && !hydro_on_)
     throw Error(p.source() + ": GravityOn is 0 and the ICs hold no gas: nothing would move but inertia");
 }
 
 void Simulation::add_fields() {
-  store_.add<Vec3>("Acceleration", Family::All);
+  col_.acc = &store_.add<Vec3>("Acceleration", Family::All);
   bin_ = &store_.add<std::uint8_t>("TimeBin", Family::All);
   ti_begin_ = &store_.add<std::int64_t>("StepBeginTick", Family::All);
   if (gravity_on_) {
@@ -174,9 +179,11 @@ void Simulation::add_fields() {
   }
   if (hydro_on_) {
     sph::bind_gas(store_);
-    store_.add<Vec3>(sph::field::predicted_velocity, Family::Gas);
-    store_.add<double>("EntropyMidStep", Family::Gas);
-    dt_gas_.assign(store_.n_gas(), 0.0);
+    col_.vpred = &store_.add<Vec3>(sph::field::predicted_velocity, Family::Gas);
+    col_.entropy_mid = &store_.add<double>(sph::field::entropy_mid, Family::Gas);
+    col_.entropy = &store_.get<double>(sph::field::entropy);
+    col_.entropy_rate = &store_.get<double>(sph::field::entropy_rate);
+    col_.density = &store_.get<double>(sph::field::density);
   }
 }
 
@@ -187,8 +194,9 @@ std::string Simulation::summary() const {
   for (int t = 0; t < kNumTypes; ++t)
     if (store_.count(t)) o << " " << store_.count(t) << " " << names[t];
   o << "; modules: " << (gravity_on_ ? "gravity (tree" + std::string(grav_.quadrupole ? ", quadrupole" : "") + ") " : "")
-    << (hydro_on_ ? "sph " : "") << (decoupling_.on ? "decoupling(alpha=" + std::to_string(decoupling_.alpha) + ") " : "")
-    << (cooling_ ? "cooling " : "") << (box_size_ > 0 ? "periodic box " + std::to_string(box_size_) : "isolated")
+    << (hydro_on_ ? "sph " : "") << (decoupling_.on ? "decoupling(alpha=" + std::to_string(decoupling_.alpha) + ") " : "");
+  for (const auto& m : modules_) o << m->name() << " ";
+  o << (box_size_ > 0 ? "periodic box " + std::to_string(box_size_) : "isolated")
     << "; time " << sync_times_.front() << " -> " << sync_times_.back() << " with " << sync_times_.size() - 1
     << " output segments; G = " << units_.G();
   return o.str();

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "mpsph/core/error.hpp"
@@ -31,17 +32,19 @@ bool Simulation::step() {
   compute_gravity(grav_.opening);
   compute_hydro_forces();
   collect_forces();
-  // 6. Close the active particles' steps: v and A now refer to this time.
+  // 6. Close the active particles' steps: v and A now refer to this time;
+  // then what the closed steps radiated.
   kick_half(false);
   check_finite();
+  cool_gas();
   // 7. Output times are segment ends, where every particle is synchronised.
   if (ti_now_ == time::kSpan) end_segment();
   if (finished_) return false;
-  // 8. New steps (criteria + limiter), radiative cooling over each new
-  // step, then open the steps with a half kick.
+  // 8. New steps (criteria + limiter; woken neighbours whose shortened step
+  // ends now get their forces and close it too), then open the steps.
   new_timesteps();
   apply_timestep_limiter();
-  cool_gas();
+  close_woken_steps();
   kick_half(true);
   ++steps_;
   if (steps_ % std::uint64_t(progress_every_) == 0) write_progress_line();
@@ -63,33 +66,25 @@ void Simulation::start_up() {
   segment_ = 1;
   seg_ = {sync_times_[0], sync_times_[1]};
   ti_now_ = 0;
-  t_tree_ = timers_.area("tree");
-  t_gravity_ = timers_.area("gravity");
-  t_density_ = timers_.area("sph_density");
-  t_hydro_ = timers_.area("sph_force");
-  t_kick_ = timers_.area("kick");
-  t_drift_ = timers_.area("drift");
-  t_limiter_ = timers_.area("timesteps");
-  t_io_ = timers_.area("io");
-  t_cooling_ = timers_.area("cooling");
-  if (distributed_) {
-    t_domain_ = timers_.area("domain");
-    t_comm_ = timers_.area("communication");
-    t_wait_ = timers_.area("imbalance");
-  }
+  // (the multi-rank areas come last in kAreaNames, so Area values are indices)
+  const std::size_t n_areas = distributed_ ? std::size(kAreaNames) : std::size_t(Area::domain);
+  for (std::size_t k = 0; k < n_areas; ++k) timers_.area(kAreaNames[k]);
+  module_area_.clear();
+  for (const auto& m : modules_) module_area_.push_back(timers_.area(m->name()));
   if (comm_.root()) {
     std::filesystem::create_directories(out_dir_);
     params_.write_used_values(out_dir_ / "parameters-usedvalues");
   }
   comm_.barrier();  // the folder exists before any rank writes into it
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
-  energy_log_ = LogFile(out_dir_ / "energy.txt",
-                        "# time kinetic thermal potential total px py pz Lx Ly Lz radiated total+radiated decoupling_unbalanced density_renewal", comm_.root());
+  for (const auto& m : modules_) info_log_.line("# " + m->summary());
+  energy_log_ = LogFile(out_dir_ / "energy.txt", energy_header(), comm_.root());
   std::string header = "# step time";
   for (const auto& n : timers_.names()) header += " " + n;
   header += " (wall seconds this step; cumulative totals in the last line of the run)";
   timings_log_ = LogFile(out_dir_ / "timings.txt", header, comm_.root());
   log::info("mpsph: " + summary());
+  for (const auto& m : modules_) log::info(m->summary());
   log::info("output folder: " + out_dir_.string());
   if (distributed_) {
     domain_log_ = LogFile(out_dir_ / "domain.txt",
@@ -123,7 +118,7 @@ void Simulation::start_up() {
       sph::entropy_from_internal_energy(s, sph_, ws_active_gas());
     }
     const auto& a = s.get<double>(sph::field::entropy);
-    std::copy(a.begin(), a.end(), s.get<double>("EntropyMidStep").begin());
+    std::copy(a.begin(), a.end(), s.get<double>(sph::field::entropy_mid).begin());
     s.get<Vec3>(sph::field::predicted_velocity) =
         std::vector<Vec3>(s.vel().begin(), s.vel().begin() + std::ptrdiff_t(s.n_gas()));
     share_active_gas();
@@ -138,12 +133,11 @@ void Simulation::start_up() {
   if (is_snapshot_time_[0]) write_snapshot("start");
   write_energy_line();
   new_timesteps();
-  cool_gas();
   kick_half(true);
 }
 
 void Simulation::drift_to(time::Tick ti) {
-  ScopedTimer timer(timers_, t_drift_);
+  const auto timer = timed(Area::drift);
   const double dt = seg_.interval(ti_now_, ti);
   const double t = seg_.time(ti);
   auto& pos = store_.pos();
@@ -156,9 +150,9 @@ void Simulation::drift_to(time::Tick ti) {
   if (hydro_on_ && dt > 0) {
     // Gas state predicted to t for the SPH loops (physics.md §2.2, §3.3).
     const sph::GasState g = sph::bind_gas(store_);
-    auto& vpred = store_.get<Vec3>(sph::field::predicted_velocity);
-    const auto& acc = store_.get<Vec3>("Acceleration");
-    const auto& a_mid = store_.get<double>("EntropyMidStep");
+    auto& vpred = *col_.vpred;
+    const auto& acc = *col_.acc;
+    const auto& a_mid = *col_.entropy_mid;
     for (std::size_t i = 0; i < g.n; ++i) {
       const double since_mid = t - step_mid_time(i);
       for (int k = 0; k < 3; ++k) vpred[i][k] = vel[i][k] + acc[i][k] * since_mid;
@@ -167,9 +161,7 @@ void Simulation::drift_to(time::Tick ti) {
       g.hsml[i] *= f;
       g.rho[i] /= f * f * f;
     }
-    // Every gas particle's pressure at t; the index list is rebuilt only when
-    // the local gas count changes (exchange between ranks).
-    if (all_gas_.size() != g.n) all_gas_ = sph::all_gas(store_);
+    // Every gas particle's pressure at t (all_gas_ follows the store: on_store_changed).
     sph::update_thermodynamics(store_, sph_, all_gas_);
   }
   ti_now_ = ti;
@@ -208,7 +200,7 @@ void Simulation::build_tree(bool store_permuted) {
   }
   build_gravity_tree(!full);
   if (!hydro_on_) return;
-  ScopedTimer timer(timers_, t_tree_);
+  const auto timer = timed(Area::tree);
   const ParticleStore& s = ws();
   const auto gas_pos = std::span<const Vec3>(s.pos()).subspan(0, s.n_gas());
   if (!full) {
@@ -226,7 +218,7 @@ void Simulation::build_tree(bool store_permuted) {
 
 void Simulation::build_gravity_tree(bool refit) {
   if (!gravity_on_) return;
-  ScopedTimer timer(timers_, t_tree_);
+  const auto timer = timed(Area::tree);
   const ParticleStore& s = ws();
   if (refit) {
     tree_.refit(s.pos());
@@ -256,11 +248,8 @@ void Simulation::reorder_along_curve() {
   auto fill = begin;
   for (std::uint32_t i : t.order()) order[fill[store_.type()[i]]++] = i;
   store_.permute(order);
-  for (std::size_t i = 0; i < store_.size(); ++i) {
-    eps_[i] = eps_type_[store_.type()[i]];
-    hsoft_[i] = 2.8 * eps_[i];
-  }
-  for (std::size_t i = 0; i < store_.size(); ++i) active_[i] = i;
+  on_store_changed();
+  for (std::size_t i = 0; i < active_.size(); ++i) active_[i] = i;
   for (std::size_t i = 0; i < active_gas_.size(); ++i) active_gas_[i] = i;
   build_tree(/*store_permuted=*/true);
 }
@@ -268,7 +257,7 @@ void Simulation::reorder_along_curve() {
 void Simulation::compute_density() {
   // (every rank takes part in the sharing of new densities, active gas or not)
   if (!hydro_on_ || !comm_.any(!active_gas_.empty())) return;
-  ScopedTimer timer(timers_, t_density_);
+  const auto timer = timed(Area::sph_density);
   ParticleStore& s = ws();
   const bool running = started_ && steps_ + ti_now_ > 0;
   const double e_predicted = running ? active_gas_thermal_energy() : 0.0;
@@ -295,7 +284,7 @@ double Simulation::active_gas_thermal_energy() {
 
 void Simulation::compute_gravity(gravity::Opening opening) {
   if (!gravity_on_ || active_.empty()) return;
-  ScopedTimer timer(timers_, t_gravity_);
+  const auto timer = timed(Area::gravity);
   ParticleStore& s = ws();
   auto& ga = s.get<Vec3>("GravAcceleration");
   auto& a_old = s.get<double>("GravAccelerationOld");
@@ -313,7 +302,7 @@ void Simulation::compute_hydro_forces() {
   ParticleStore& s = ws();
   auto& acc = s.get<Vec3>("Acceleration");
   if (hydro_on_ && !ws_active_gas().empty()) {
-    ScopedTimer timer(timers_, t_hydro_);
+    const auto timer = timed(Area::sph_force);
     const auto& bin = s.get<std::uint8_t>("TimeBin");
     dt_gas_.resize(s.n_gas());
     for (std::size_t i = 0; i < s.n_gas(); ++i)
@@ -336,13 +325,13 @@ void Simulation::compute_hydro_forces() {
 // Half kicks: closing (from the mid-point to the end of the step) or
 // opening (from the start to the mid-point of the new step).
 void Simulation::kick_half(bool opening) {
-  ScopedTimer timer(timers_, t_kick_);
+  const auto timer = timed(Area::kick);
   auto& vel = store_.vel();
-  const auto& acc = store_.get<Vec3>("Acceleration");
-  double* a_mid = hydro_on_ ? store_.get<double>("EntropyMidStep").data() : nullptr;
-  double* a_now = hydro_on_ ? store_.get<double>(sph::field::entropy).data() : nullptr;
-  const double* dadt = hydro_on_ ? store_.get<double>(sph::field::entropy_rate).data() : nullptr;
-  Vec3* vpred = hydro_on_ ? store_.get<Vec3>(sph::field::predicted_velocity).data() : nullptr;
+  const auto& acc = *col_.acc;
+  double* a_mid = hydro_on_ ? col_.entropy_mid->data() : nullptr;
+  double* a_now = hydro_on_ ? col_.entropy->data() : nullptr;
+  const double* dadt = hydro_on_ ? col_.entropy_rate->data() : nullptr;
+  Vec3* vpred = hydro_on_ ? col_.vpred->data() : nullptr;
   for (std::size_t i : active_) {
     const double h = 0.5 * dt_of(i);
     for (int k = 0; k < 3; ++k) vel[i][k] += acc[i][k] * h;
@@ -359,8 +348,8 @@ void Simulation::kick_half(bool opening) {
 }
 
 void Simulation::new_timesteps() {
-  ScopedTimer timer(timers_, t_limiter_);
-  const auto& acc = store_.get<Vec3>("Acceleration");
+  const auto timer = timed(Area::timesteps);
+  const auto& acc = *col_.acc;
   std::vector<double> courant;
   const bool gas_active = hydro_on_ && !active_gas_.empty();
   if (gas_active) {
@@ -372,15 +361,8 @@ void Simulation::new_timesteps() {
     double dt = dt_max_;
     const double a = std::sqrt(acc[i][0] * acc[i][0] + acc[i][1] * acc[i][1] + acc[i][2] * acc[i][2]);
     if (gravity_on_) dt = time::dt_gravity(eta_, eps_[i], a, dt_max_);
-    if (gas_active && i < store_.n_gas()) {
-      dt = std::min(dt, courant[kg++]);
-      if (cooling_ && cooling_dt_factor_ > 0) {
-        const double u = sph::u_from_entropy(store_.get<double>(sph::field::entropy)[i],
-                                             store_.get<double>(sph::field::density)[i], sph_.gamma);
-        dt = std::min(dt, cooling_->timestep_limit(u, store_.get<double>(sph::field::density)[i],
-                                                   store_.get<double>("Metallicity")[i], cooling_dt_factor_));
-      }
-    }
+    if (gas_active && i < store_.n_gas()) dt = std::min(dt, courant[kg++]);
+    for (const auto& m : modules_) dt = std::min(dt, m->timestep_limit(store_, i));
     if (dt < dt_min_ || time::bin_for_timestep(dt, seg_) < 0) {
       fail("particle ID " + std::to_string(store_.id()[i]) + " (type " + std::to_string(store_.type()[i]) +
            ") needs a timestep of " + std::to_string(dt) + " at t = " + std::to_string(time()) +
@@ -400,7 +382,7 @@ void Simulation::new_timesteps() {
 // accelerations (physics.md §3.5).
 void Simulation::apply_timestep_limiter() {
   if (!hydro_on_ || !limiter_on_ || !comm_.any(!active_gas_.empty())) return;
-  ScopedTimer timer(timers_, t_limiter_);
+  const auto timer = timed(Area::timesteps);
   // (multi-rank: the replica learns the new steps of every rank's active gas)
   if (distributed_) share_new_steps();
   ParticleStore& s = ws();
@@ -415,32 +397,68 @@ void Simulation::apply_timestep_limiter() {
   }
   // (multi-rank: every rank's wake-ups of this rank's particles)
   if (distributed_) merge_wake_lists(lim);
-  auto& vel = store_.vel();
-  const auto& acc = store_.get<Vec3>("Acceleration");
-  auto& a_mid = store_.get<double>("EntropyMidStep");
-  const auto& dadt = store_.get<double>(sph::field::entropy_rate);
-  for (std::size_t k = 0; k < lim.wake.size(); ++k) {
-    // Target: factor 4 above the step of the active neighbour that woke it.
-    const std::size_t j = lim.wake[k];
-    const int new_bin = std::min<int>((*bin_)[j], time::bin_for_timestep(lim.wake_dt[k] * (1 + 1e-12), seg_));
-    if (new_bin >= (*bin_)[j]) continue;
-    const time::Tick tb = (*ti_begin_)[j];
-    const double dt_old = dt_of(j);
-    const time::Tick step_new = time::bin_ticks(new_bin);
-    // Last point of the finer grid not after now; the step then ends after now.
-    time::Tick tb_new = tb + ((ti_now_ - tb) / step_new) * step_new;
-    // Undo the opening half kick, then kick from tb to tb_new, then open the new step.
-    const double back = -0.5 * dt_old + seg_.interval(tb, tb_new) + 0.5 * seg_.interval(0, step_new);
-    for (int d = 0; d < 3; ++d) vel[j][d] += acc[j][d] * back;
-    a_mid[j] = std::max(a_mid[j] + dadt[j] * back, 0.5 * a_mid[j]);
-    (*bin_)[j] = std::uint8_t(new_bin);
-    (*ti_begin_)[j] = tb_new;
-    if (tb_new + step_new <= ti_now_) {
-      // The new step would already be over: start it now instead.
-      (*ti_begin_)[j] = ti_now_;
-    }
-    ++n_woken_;
+  // Target: factor 4 above the step of the active neighbour that woke it.
+  for (std::size_t k = 0; k < lim.wake.size(); ++k) wake(lim.wake[k], lim.wake_dt[k]);
+}
+
+// Particles woken into a step that ends now take this time's normal path
+// (physics.md §3.5): forces, closing kick, cooling and a new step, no longer
+// than the limiter asked for; then they open their steps with the others.
+void Simulation::close_woken_steps() {
+  if (!comm_.any(!woken_now_.empty())) return;
+  std::vector<std::size_t> woken = std::move(woken_now_);
+  std::vector<int> cap = std::move(woken_cap_);
+  woken_now_.clear();
+  woken_cap_.clear();
+  std::vector<std::size_t> order(woken.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return woken[a] < woken[b]; });
+  std::vector<std::size_t> sorted(woken.size());
+  std::vector<int> sorted_cap(woken.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sorted[k] = woken[order[k]];
+    sorted_cap[k] = cap[order[k]];
   }
+  std::vector<std::size_t> was_active = std::move(active_);
+  active_ = sorted;
+  active_gas_.clear();
+  for (std::size_t i : active_)
+    if (i < store_.n_gas()) active_gas_.push_back(i);
+  if (distributed_) {
+    // The replica holds these particles' state from before the wake-up.
+    w_active_ = replica_.to_world(active_);
+    w_active_gas_ = replica_.to_world(active_gas_);
+    const auto timer = timed(Area::communication);
+    replica_.share(store_, active_, w_active_, world_, comm_);
+  }
+  compute_density();
+  compute_gravity(grav_.opening);
+  compute_hydro_forces();
+  collect_forces();
+  kick_half(false);
+  check_finite();
+  cool_gas();
+  new_timesteps();
+  for (std::size_t k = 0; k < active_.size(); ++k)
+    (*bin_)[active_[k]] = std::uint8_t(std::min<int>((*bin_)[active_[k]], sorted_cap[k]));
+  // Back to one active set, in index order, for the opening kick.
+  std::vector<std::size_t> merged;
+  merged.reserve(was_active.size() + active_.size());
+  std::merge(was_active.begin(), was_active.end(), active_.begin(), active_.end(), std::back_inserter(merged));
+  active_ = std::move(merged);
+  active_gas_.clear();
+  for (std::size_t i : active_)
+    if (i < store_.n_gas()) active_gas_.push_back(i);
+  if (distributed_) {
+    w_active_ = replica_.to_world(active_);
+    w_active_gas_ = replica_.to_world(active_gas_);
+  }
+}
+
+void Simulation::cool_gas() {
+  if (!cooling_ || active_gas_.empty()) return;
+  ScopedTimer timer(timers_, area_of(cooling_));
+  cooling_->cool_closed_steps(*this);
 }
 
 void Simulation::end_segment() {
@@ -453,9 +471,8 @@ void Simulation::end_segment() {
     write_timings_line();
     log::info("finished at t = " + std::to_string(time()) + " after " + std::to_string(steps_) + " steps, " +
               std::to_string(wall_seconds() - wall_start_) + " s wall");
-    if (cooling_ && cooling_->clamped_count() > 0)
-      log::warn("cooling: " + std::to_string(cooling_->clamped_count()) +
-                " cooling calls had a metallicity outside the tables and were clamped to the nearest table");
+    for (const auto& m : modules_)
+      for (const std::string& w : m->final_report()) log::warn(w);
     return;
   }
   // Start the next segment: everybody is at its beginning, bins re-chosen.
@@ -473,7 +490,7 @@ void Simulation::check_finite() {
     bool ok = true;
     for (int k = 0; k < 3; ++k) ok = ok && std::isfinite(pos[i][k]) && std::isfinite(vel[i][k]);
     if (hydro_on_ && i < store_.n_gas()) {
-      const double a = store_.get<double>(sph::field::entropy)[i];
+      const double a = (*col_.entropy)[i];
       ok = ok && std::isfinite(a) && a > 0;
     }
     if (!ok) {
@@ -481,8 +498,7 @@ void Simulation::check_finite() {
                           std::to_string(pos[i][2]) + "), v = (" + std::to_string(vel[i][0]) + ", " +
                           std::to_string(vel[i][1]) + ", " + std::to_string(vel[i][2]) + ")";
       if (hydro_on_ && i < store_.n_gas())
-        state += ", A = " + std::to_string(store_.get<double>(sph::field::entropy)[i]) +
-                 ", rho = " + std::to_string(store_.get<double>(sph::field::density)[i]) +
+        state += ", A = " + std::to_string((*col_.entropy)[i]) + ", rho = " + std::to_string((*col_.density)[i]) +
                  ", h = " + std::to_string(store_.get<double>(sph::field::hsml)[i]);
       fail("particle ID " + std::to_string(store_.id()[i]) + " (type " + std::to_string(store_.type()[i]) +
            ") became non-finite at step " + std::to_string(steps_) + ", t = " + std::to_string(time()) + ": " + state);

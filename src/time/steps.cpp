@@ -59,4 +59,25 @@ std::string bin_summary(std::span<const std::uint8_t> bin, std::span<const Tick>
   return s;
 }
 
+WakePlan plan_wake(const Segment& seg, Tick t_begin, int old_bin, int new_bin, Tick t_now) {
+  const Tick old_step = bin_ticks(old_bin), step = bin_ticks(new_bin);
+  if (!(new_bin >= 0 && new_bin < old_bin && t_begin < t_now && t_now < t_begin + old_step))
+    throw Error("plan_wake: no running step to shorten (t_begin " + std::to_string(t_begin) + ", bin " +
+                std::to_string(old_bin) + " -> " + std::to_string(new_bin) + ", now " + std::to_string(t_now) + ")");
+  WakePlan p;
+  // Last grid point strictly before now: the restarted step ends at or after now.
+  p.new_begin = t_begin + ((t_now - t_begin - 1) / step) * step;
+  p.ends_now = p.new_begin + step == t_now;
+  const double h_old = 0.5 * seg.interval(0, old_step);  // the opening half-kick to undo
+  const double half = 0.5 * seg.interval(0, step);       // the new opening half-kick
+  const double sub = seg.interval(t_begin, p.new_begin);  // sub-steps taken with the stored acceleration
+  const double rest = seg.interval(p.new_begin, t_now);   // drift since the restarted step began
+  p.kick = sub + half - h_old;
+  // x(t_now) of the sub-stepped particle minus that of the drifted one (KDK is
+  // exact for a constant acceleration): a (sub^2/2 - h_old sub + kick rest).
+  p.drift = 0.5 * sub * sub - h_old * sub + p.kick * rest;
+  p.since_mid = rest - half;
+  return p;
+}
+
 }  // namespace mpsph::time

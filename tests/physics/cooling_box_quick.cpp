@@ -75,8 +75,8 @@ TEST(CoolingBox, TotalPlusRadiatedIsConservedAndNothingCrossesTheFloor) {
       const cooling::Cooling cool(tables, units);
       const auto& u = b.end.get<double>("InternalEnergy");
       for (std::size_t i = 0; i < b.end.n_gas(); ++i)
-        ASSERT_GE(cool.temperature(u[i], z), 1e4 * (1 - 1e-6)) << "particle " << i;
-      EXPECT_LT(cool.temperature(u[0], z), 1.5e4);
+        ASSERT_GE(cool.temperature(u[i]), 1e4 * (1 - 1e-6)) << "particle " << i;
+      EXPECT_LT(cool.temperature(u[0]), 1.5e4);
     }
   }
 }

@@ -6,8 +6,9 @@
 //   n_H = X_H ρ / m_p,  X_H = constants::hydrogen_mass_fraction;
 //   n_e = x_e n_H, n_t = x_t n_H from the SD93 row at (T, Z);
 //   loss per volume = n_e n_t Λ_N(T, Z)  =>  du/dt = -n_e n_t Λ_N / ρ;
-//   u = n_tot k T / ((γ-1) ρ), n_tot = n_e + n_t  =>  μ = 1 / (X_H (x_e + x_t)),
-// so T <-> u uses the table's own ionisation state. [Fe/H] = log10(Z / 0.02).
+//   T <-> u by the code's one convention (Units::gas_temperature: μ_i at
+//   T >= 10^4 K), so the floor is u(10^4 K) = 210.5 (km/s)^2.
+// [Fe/H] = log10(Z / 0.02).
 // All arguments and results are in internal units; the solver works in cgs.
 
 #include <atomic>
@@ -52,11 +53,11 @@ class Cooling {
   // is stable at any dt; this only bounds the time-discretisation error.
   double timestep_limit(double u, double rho, double Z, double factor) const;
 
-  double temperature(double u, double Z) const;
-  double u_from_temperature(double T, double Z) const;
-  double mean_molecular_weight(double T, double Z) const;
-  // u(10^4 K) for metallicity Z: cooling never takes u below this.
-  double u_floor(double Z) const;
+  // Units::gas_temperature / gas_u, with argument checks.
+  double temperature(double u) const;
+  double u_from_temperature(double T) const;
+  // u(10^4 K): cooling never takes u below this.
+  double u_floor() const;
 
   static double feh_from_metallicity(double Z);
 
@@ -88,8 +89,6 @@ class Cooling {
   Blend blend(double Z) const;
   static Cell cell(const Blend& b, int i);
   static int locate(const Blend& b, double log_u_cgs);
-  double log_t_from_log_u(const Blend& b, double log_u_cgs) const;
-  double log_u_from_log_t(const Blend& b, double log_t) const;
 
   struct Diagnostics {
     std::atomic<std::uint64_t> clamped{0};

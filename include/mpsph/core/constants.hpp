@@ -23,6 +23,9 @@ inline constexpr double helium_mass_fraction = 1.0 - hydrogen_mass_fraction;
 // Mean molecular weights of primordial gas (GADGET-2 conventions).
 inline constexpr double mu_neutral = 4.0 / (1.0 + 3.0 * hydrogen_mass_fraction);
 inline constexpr double mu_ionised = 4.0 / (3.0 + 5.0 * hydrogen_mass_fraction);
+// Where the T <-> u convention switches from mu_neutral to mu_ionised, and
+// the radiative cooling floor (S06 §2.2.2: no cooling below 10^4 K).
+inline constexpr double ionisation_temperature = 1e4;
 
 inline constexpr double pi = 3.14159265358979323846;
 

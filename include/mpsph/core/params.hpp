@@ -71,6 +71,47 @@ class ParameterSet {
   std::map<std::string, bool> set_in_file_;
 };
 
+// Builders for registry rows, so that each key is one readable line.
+namespace param {
+
+
+inline ParamSpec num(const char* name, ParamType t, std::optional<std::string> def, double lo, double hi, const char* unit,
+              const char* help, const char* module) {
+  ParamSpec s;
+  s.name = name;
+  s.type = t;
+  s.default_value = std::move(def);
+  s.min = lo;
+  s.max = hi;
+  s.unit = unit;
+  s.help = help;
+  s.module = module;
+  return s;
+}
+inline ParamSpec dbl(const char* name, std::optional<std::string> def, double lo, double hi, const char* unit,
+              const char* help, const char* module) {
+  return num(name, ParamType::Double, std::move(def), lo, hi, unit, help, module);
+}
+inline ParamSpec integer(const char* name, std::optional<std::string> def, double lo, double hi, const char* help,
+                  const char* module) {
+  return num(name, ParamType::Int, std::move(def), lo, hi, "", help, module);
+}
+inline ParamSpec flag(const char* name, const char* def, const char* help, const char* module) {
+  return num(name, ParamType::Bool, std::string(def), 0, 1, "", help, module);
+}
+inline ParamSpec text(const char* name, ParamType t, std::optional<std::string> def, const char* help,
+               const char* module) {
+  return num(name, t, std::move(def), -1e300, 1e300, "", help, module);
+}
+inline ParamSpec choice(const char* name, const char* def, std::vector<std::string> choices, const char* help,
+                 const char* module) {
+  ParamSpec s = text(name, ParamType::Enum, std::string(def), help, module);
+  s.choices = std::move(choices);
+  return s;
+}
+
+}  // namespace param
+
 // Validates one textual value against its spec; returns an error text or "".
 std::string validate_param_value(const ParamSpec& spec, const std::string& value);
 

@@ -29,6 +29,15 @@ struct Units {
   // molecular weight mu.
   double u_from_temperature(double T, double mu) const;
   double temperature_from_u(double u, double mu) const;
+
+  // The one T <-> u convention of mpsph (physics.md §1, docs/cooling.md):
+  // primordial gas fully ionised (mu_ionised) at T >= 1e4 K and neutral
+  // (mu_neutral) below. u between u_neutral(1e4 K) and u_ionised(1e4 K) is
+  // the ionisation plateau and reads as 1e4 K. Used by InitGasTemp, the
+  // cooling floor and rates, the snapshots' Temperature and every
+  // temperature threshold (star formation, feedback phases, A_crit).
+  double gas_u(double T) const;
+  double gas_temperature(double u) const;
 };
 
 }  // namespace mpsph

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
+#include "mpsph/core/output_field.hpp"
 #include "mpsph/core/params.hpp"
 #include "mpsph/core/particles.hpp"
 #include "mpsph/core/units.hpp"
@@ -19,6 +21,9 @@ struct SnapshotInfo {
   int flag_sfr = 0, flag_cooling = 0, flag_feedback = 0, flag_stellar_age = 0, flag_metals = 0;
   const ParameterSet* params = nullptr;     // written to /Parameters if given
   std::map<std::string, std::string> config;  // /Config string attributes (module choices)
+  // The enabled physics modules' fields (core/module.hpp), written after the
+  // io table's like any other field: iff their column exists.
+  std::vector<OutputField> module_fields;
 };
 
 // Writes every output field whose column exists in `store`, atomically: to a

@@ -11,15 +11,16 @@
 #include <vector>
 
 #include "mpsph/core/comm.hpp"
+#include "mpsph/core/module.hpp"
 #include "mpsph/core/params.hpp"
 #include "mpsph/core/particles.hpp"
 #include "mpsph/core/timers.hpp"
 #include "mpsph/core/units.hpp"
 #include "mpsph/domain/decomposition.hpp"
 #include "mpsph/domain/replica.hpp"
-#include "mpsph/cooling/cooling.hpp"
-#include "mpsph/cooling/tables.hpp"
+#include "mpsph/cooling/module.hpp"
 #include "mpsph/gravity/gravity.hpp"
+#include "mpsph/sim/modules.hpp"
 #include "mpsph/sim/outputs.hpp"
 #include "mpsph/sph/decoupling.hpp"
 #include "mpsph/sph/params.hpp"
@@ -45,16 +46,24 @@ struct Energies {
 
   Vec3 momentum{};
   Vec3 angular_momentum{};
+  std::vector<double> module_columns;  // the modules' energy.txt columns, in their order
   double total() const { return kinetic + thermal + potential; }
   // What an isolated run conserves: total plus what was radiated away.
   double total_with_radiated() const { return total() + radiated; }
 };
 
-class Simulation {
+// Areas of timings.txt, in column order: the one place their names are
+// written. Modules add one area each, named after the module.
+enum class Area { tree, gravity, sph_density, sph_force, kick, drift, timesteps, io, domain, communication, imbalance };
+inline constexpr const char* kAreaNames[] = {"tree", "gravity", "sph_density", "sph_force", "kick", "drift",
+                                             "timesteps", "io", "domain", "communication", "imbalance"};
+
+class Simulation final : private RunAccess {
  public:
   // Reads the ICs and sets up every module the parameters enable; throws
-  // mpsph::Error for inconsistent input before any work is done.
-  Simulation(const ParameterSet& params, const Comm& comm);
+  // mpsph::Error for inconsistent input before any work is done. `modules`
+  // must be the catalogue the parameters were parsed with.
+  Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules = standard_modules());
 
   // Runs to TimeMax (or MaxSteps), writing snapshots and logs.
   void run();
@@ -62,7 +71,7 @@ class Simulation {
   // TimeMax has been reached. The first call also does the start-up forces.
   bool step();
 
-  double time() const;
+  double time() const override;
   std::uint64_t steps() const { return steps_; }
   bool finished() const { return finished_; }
   std::string summary() const;
@@ -74,12 +83,30 @@ class Simulation {
   // are synchronised (at segment ends: after each snapshot/statistics time).
   Energies energies();
   bool synchronised() const { return ti_now_ == 0 || ti_now_ == time::kSpan; }
+  // The enabled modules, in catalogue order.
+  const std::vector<std::unique_ptr<Module>>& modules() const { return modules_; }
 
  private:
+  // RunAccess: what modules may do to the run (core/module.hpp; wake_and_heat.cpp).
+  std::span<const std::size_t> active_gas() const override { return active_gas_; }
+  void add_thermal_energy(std::size_t i, double dU) override;
+  void wake(std::size_t j, double max_step) override;
+  void book_radiated(double energy) override { radiated_ += energy; }
+  // Wakes particle j into bin new_bin (physics.md §3.5); true when its
+  // shortened step ends now, so that it needs forces at this time.
+  bool wake_into_bin(std::size_t j, int new_bin);
+  // Forces, closing kick, cooling and new steps for particles woken into a
+  // step that ends now (wake_into_bin returned true), then they join the
+  // active set for the opening kick.
+  void close_woken_steps();
+  // Softenings, index lists and column handles after particles were added,
+  // removed or re-ordered: the one place that follows the store.
+  void on_store_changed();
   // set-up (setup.cpp)
   void read_parameters();
   void read_initial_conditions();
   void add_fields();
+  void create_modules(const ModuleCatalog& catalog);
   // the step's pieces (step.cpp)
   void start_up();
   void drift_to(time::Tick ti);
@@ -95,7 +122,7 @@ class Simulation {
   void collect_forces();
   void kick_half(bool opening);
   void new_timesteps();
-  void cool_gas();
+  void cool_gas();  // the cooling module, if on, over every closed step
   void apply_timestep_limiter();
   void end_segment();
   void check_finite();
@@ -105,13 +132,20 @@ class Simulation {
   void write_progress_line();
   void write_timings_line();
   void write_domain_line();
+  std::string energy_header() const;
   std::string global_bin_summary() const;
+  // Wall time of one area of the step for the scope of the returned object.
+  ScopedTimer timed(Area a) { return ScopedTimer(timers_, int(a)); }
+  int area_of(const Module* m) const {
+    for (std::size_t k = 0; k < modules_.size(); ++k)
+      if (modules_[k].get() == m) return module_area_[k];
+    return -1;
+  }
   [[noreturn]] void fail(const std::string& message);
   std::string crash_name() const;
 
   // (multi-rank, domain.cpp)
   void distribute_initial_particles();
-  void refresh_softenings();
   void share_active_gas();
   void assemble_replica();
   void share_new_steps();
@@ -141,22 +175,23 @@ class Simulation {
   Timers timers_;
   std::filesystem::path out_dir_;
 
-  // enabled modules
+  // enabled modules: the Simulation's own parts, and the contract's modules
+  // (in catalogue order; typed pointers to those the step calls by name)
   bool gravity_on_ = true;
   bool hydro_on_ = false;
   double box_size_ = 0.0;
   gravity::GravityParams grav_;
   sph::Params sph_;
   sph::DecouplingParams decoupling_;  // multiphase decoupling (off: standard SPH)
-  std::unique_ptr<cooling::CoolingTables> cooling_tables_;  // null: cooling off
-  std::unique_ptr<cooling::Cooling> cooling_;
-  double cooling_dt_factor_ = 0.0;
+  std::vector<std::unique_ptr<Module>> modules_;
+  std::vector<int> module_area_;              // timings.txt area of each module
+  cooling::CoolingModule* cooling_ = nullptr;  // null: cooling off
   double radiated_ = 0.0;  // cumulative, this rank
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
   double density_renewal_ = 0.0;        // cumulative, this rank (Energies::density_renewal)
   std::array<double, kNumTypes> eps_type_{};  // Plummer-equivalent softening per type
-  std::vector<double> eps_;    // ... per particle
-  std::vector<double> hsoft_;  // spline support 2.8 eps per particle
+  std::vector<double> eps_;    // ... per particle (on_store_changed)
+  std::vector<double> hsoft_;  // spline support per particle (gravity::spline_support)
 
   // multi-rank state (unused on one rank)
   bool distributed_ = false;
@@ -171,7 +206,6 @@ class Simulation {
   double imbalance_ = 1.0;
   bool redecomposed_ = false;
   LogFile domain_log_;
-  int t_domain_ = -1, t_comm_ = -1, t_wait_ = -1;
 
   // time integration
   std::vector<double> sync_times_;  // segment boundaries: snapshots and statistics times
@@ -181,7 +215,19 @@ class Simulation {
   time::Tick ti_now_ = 0;
   std::vector<std::uint8_t>* bin_ = nullptr;     // columns owned by the store
   std::vector<std::int64_t>* ti_begin_ = nullptr;
+  // Handles of the store's columns the step's loops use, resolved once
+  // (columns never move in memory; on_store_changed re-resolves anyway).
+  struct Columns {
+    std::vector<Vec3>* acc = nullptr;           // total acceleration
+    std::vector<double>* entropy = nullptr;     // A at the current time
+    std::vector<double>* entropy_mid = nullptr; // A at the midpoint of the step (what the kicks advance)
+    std::vector<double>* entropy_rate = nullptr;
+    std::vector<double>* density = nullptr;
+    std::vector<Vec3>* vpred = nullptr;         // predicted velocity of gas
+  } col_;
   std::vector<std::size_t> active_, active_gas_;
+  std::vector<std::size_t> woken_now_;  // woken this step into a step that ends now (close_woken_steps)
+  std::vector<int> woken_cap_;          // ... and the bin the limiter allows them
   std::vector<std::size_t> all_gas_;  // 0 .. n_gas-1, for the drift's pressure prediction
   std::vector<double> dt_gas_;  // current step of every gas particle (viscosity limiter)
   double eta_ = 0.025, dt_max_ = 0.01, dt_min_ = 0.0;
@@ -194,7 +240,6 @@ class Simulation {
   long progress_every_ = 1;
 
   LogFile energy_log_, timings_log_, info_log_;
-  int t_tree_, t_gravity_, t_density_, t_hydro_, t_kick_, t_drift_, t_io_, t_limiter_, t_cooling_;
 };
 
 }  // namespace mpsph::sim

@@ -26,6 +26,9 @@ inline constexpr const char* curl_v = "VelocityCurlMagnitude";
 inline constexpr const char* balsara = "BalsaraFactor";
 inline constexpr const char* hydro_acc = "HydroAcceleration";
 inline constexpr const char* entropy_rate = "EntropyRate";  // dA/dt
+// A at the midpoint of the particle's step: what the kicks advance and the
+// drift predicts A from (added by the integrator, sim/).
+inline constexpr const char* entropy_mid = "EntropyMidStep";
 inline constexpr const char* max_vsig = "MaxSignalVelocity";
 // If this Gas-family Vec3 column exists, the loops use it as the velocity
 // (the integrator's predicted velocity at the current time); else Velocities.

@@ -58,6 +58,23 @@ inline KickInterval kick_interval(Tick t_begin_old, int bin_old, Tick t_now, int
 inline double drift_factor(const Segment& seg, Tick t0, Tick t1) { return seg.interval(t0, t1); }
 inline double kick_factor(const Segment& seg, Tick t0, Tick t1) { return seg.interval(t0, t1); }
 
+// The arithmetic of waking a particle (physics.md §3.5). Its step
+// [t_begin, t_begin + 2^old_bin] is running at t_now and must shrink to
+// 2^new_bin: the step is restarted at the last point t_b' of the finer grid
+// before t_now, as if the particle had taken steps of 2^new_bin from
+// t_begin with its stored acceleration a (and dA/dt):
+//   v += a * kick,  A_mid += dA/dt * kick,  x += a * drift;
+// its predicted v and A at t_now are then v + a since_mid, A_mid + dA/dt
+// since_mid. If the restarted step ends at t_now (ends_now), the particle is
+// active now and takes the normal force/kick/timestep path at t_now.
+struct WakePlan {
+  Tick new_begin = 0;
+  bool ends_now = false;
+  double kick = 0.0, drift = 0.0, since_mid = 0.0;
+};
+// Requires t_begin < t_now < t_begin + 2^old_bin and 0 <= new_bin < old_bin.
+WakePlan plan_wake(const Segment& seg, Tick t_begin, int old_bin, int new_bin, Tick t_now);
+
 // Smallest step end over all particles; throws on an empty set or mismatched spans.
 Tick next_sync(std::span<const std::uint8_t> bin, std::span<const Tick> t_begin);
 

@@ -123,9 +123,9 @@ TEST(CoolingIsochoric, ImplicitStepConvergesToTheReferenceAndNeverOvershoots) {
   for (const Case& k : kCases) {
     SCOPED_TRACE(std::string(k.name) + " n_H=" + std::to_string(k.n_h));
     const double rho = rho_from_nh(k.n_h, units);
-    const double u0 = c.u_from_temperature(kT0, k.Z);
+    const double u0 = c.u_from_temperature(kT0);
     const double t_cool = c.cooling_time(u0, rho, k.Z);
-    const double u_floor = c.u_floor(k.Z);
+    const double u_floor = c.u_floor();
     std::vector<double> times;
     for (double f : kStepFactors) times.push_back(f * t_cool);
     const auto u_ref = reference(c, u0, rho, k.Z, times);
@@ -138,7 +138,7 @@ TEST(CoolingIsochoric, ImplicitStepConvergesToTheReferenceAndNeverOvershoots) {
       ASSERT_TRUE(std::isfinite(u));
       EXPECT_GE(u, u_floor * (1 - 1e-14)) << "below the 10^4 K floor at dt/t_cool=" << kStepFactors[s];
       EXPECT_LE(u, u0) << "heated by cooling at dt/t_cool=" << kStepFactors[s];
-      EXPECT_GE(c.temperature(u, k.Z), floor_temperature * (1 - 1e-12));
+      EXPECT_GE(c.temperature(u), floor_temperature * (1 - 1e-12));
       EXPECT_GE(u_ref[s], u_floor * (1 - 1e-9));  // the reference itself respects the floor
       // u satisfies its own implicit equation unless it sits on the floor.
       if (u > u_floor * (1 + 1e-12)) {
@@ -148,7 +148,7 @@ TEST(CoolingIsochoric, ImplicitStepConvergesToTheReferenceAndNeverOvershoots) {
       ratios.push_back(u / u0);
       csv << k.name << ',' << k.Z << ',' << k.n_h << ',' << kT0 << ','
           << units.time_to_s(t_cool) / (constants::seconds_per_year * 1e6) << ',' << kStepFactors[s]
-          << ',' << c.temperature(u_ref[s], k.Z) << ',' << c.temperature(u, k.Z) << ',' << err.back()
+          << ',' << c.temperature(u_ref[s]) << ',' << c.temperature(u) << ',' << err.back()
           << ',' << ns_per_call(c, u0, rho, dt, k.Z) << '\n';
     }
     u_ratio_per_case.push_back(ratios);
@@ -183,7 +183,7 @@ TEST(CoolingIsochoric, LocalErrorIsSecondOrderInTheStep) {
     // 0.02 dex above a node, so a 1% step stays inside one table cell.
     for (double log_t : {4.32, 5.12, 5.67, 6.32, 6.72, 7.52, 8.22}) {
       SCOPED_TRACE("Z " + std::to_string(Z) + " log T0 " + std::to_string(log_t));
-      const double u0 = c.u_from_temperature(std::pow(10.0, log_t), Z);
+      const double u0 = c.u_from_temperature(std::pow(10.0, log_t));
       const double t_cool = c.cooling_time(u0, rho, Z);
       const std::vector<double> fs = {1e-3, 1e-2};
       std::vector<double> times;
@@ -207,18 +207,18 @@ TEST(CoolingIsochoric, ResultIsMonotoneInStepLength) {
     SCOPED_TRACE(std::string(k.name) + " n_H=" + std::to_string(k.n_h));
     const double rho = rho_from_nh(k.n_h, units);
     for (double T0 : {1e5, 3e6, 1e7, 1e9}) {
-      const double u0 = c.u_from_temperature(T0, k.Z);
+      const double u0 = c.u_from_temperature(T0);
       const double t_cool = c.cooling_time(u0, rho, k.Z);
       double prev = u0;
       for (int s = 0; s <= 800; ++s) {
         const double dt = t_cool * std::pow(10.0, -4.0 + 8.0 * s / 800.0);
         const double u = c.cool(u0, rho, dt, k.Z);
         EXPECT_LE(u, prev) << "T0 " << T0 << " dt/t_cool " << dt / t_cool;
-        EXPECT_GE(u, c.u_floor(k.Z) * (1 - 1e-14));
+        EXPECT_GE(u, c.u_floor() * (1 - 1e-14));
         prev = u;
       }
       // A step much longer than any cooling time ends on the floor.
-      EXPECT_NEAR(c.cool(u0, rho, 1e8 * t_cool, k.Z), c.u_floor(k.Z), 1e-12 * c.u_floor(k.Z));
+      EXPECT_NEAR(c.cool(u0, rho, 1e8 * t_cool, k.Z), c.u_floor(), 1e-12 * c.u_floor());
     }
   }
 }
@@ -230,7 +230,7 @@ TEST(CoolingIsochoric, HeatingBalancedByCoolingIsAFixedPoint) {
   const Units units = test_units();
   const Cooling c(tables(), units);
   const double rho = rho_from_nh(0.1, units);
-  const double u_eq = c.u_from_temperature(3e4, kSolarZ);
+  const double u_eq = c.u_from_temperature(3e4);
   const double heat = -c.cooling_rate(u_eq, rho, kSolarZ);
   const double t_cool = c.cooling_time(u_eq, rho, kSolarZ);
   for (double f : {0.01, 0.1, 1.0, 3.0}) {
@@ -249,8 +249,8 @@ TEST(CoolingIsochoric, HydroExpansionMayGoBelowTheFloorButCoolingDoesNot) {
   const Units units = test_units();
   const Cooling c(tables(), units);
   const double rho = rho_from_nh(1.0, units);
-  const double uf = c.u_floor(kSolarZ);
-  const double u0 = c.u_from_temperature(2e4, kSolarZ);
+  const double uf = c.u_floor();
+  const double u0 = c.u_from_temperature(2e4);
   const double t_cool = c.cooling_time(u0, rho, kSolarZ);
   // Adiabatic loss alone to 0.8 u_floor: cooling adds nothing there.
   const double dudt = (0.8 * uf - u0) / t_cool;

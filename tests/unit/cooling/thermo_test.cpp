@@ -1,5 +1,5 @@
-// Temperature, mean molecular weight and the cooling rate: consistency with
-// the table rows, units (h folded in), metallicity axis and its clamping.
+// Temperature convention and the cooling rate: consistency with the table
+// rows, units (h folded in), metallicity axis and its clamping.
 
 #include <gtest/gtest.h>
 
@@ -37,47 +37,35 @@ std::vector<double> file_row(const std::string& name, double log_t) {
   return {1, 1, 1, 0};
 }
 
-TEST(CoolingThermo, MeanMolecularWeightFollowsTheTableIonisationState) {
-  const Cooling c(tables(), test_units());
-  for (double log_t : {4.0, 4.2, 5.0, 6.0, 8.5}) {
-    const auto r = file_row("m-00.cie", log_t);
-    const double mu = 1.0 / (kXH * (r[0] + r[2]) / r[1]);
-    EXPECT_NEAR(c.mean_molecular_weight(std::pow(10.0, log_t), kSolarZ), mu, 1e-12 * mu) << log_t;
-  }
-  // Fully ionised H/He at the top of the metal-free table: close to (but,
-  // because SD93's He/H differs from X_H = 0.76, not equal to) 4/(3+5X).
-  const double mu_hot = c.mean_molecular_weight(1e8, 0.0);
-  EXPECT_NEAR(mu_hot, constants::mu_ionised, 0.03 * constants::mu_ionised);
-  const double mu_cold = c.mean_molecular_weight(1e4, 0.0);
-  EXPECT_NEAR(mu_cold, constants::mu_neutral, 0.03 * constants::mu_neutral);
+TEST(CoolingThermo, TemperatureFollowsTheCodesOneConvention) {
+  // physics.md §1: mu_ionised at T >= 1e4 K, mu_neutral below, whatever Z.
+  const Units units = test_units();
+  const Cooling c(tables(), units);
+  for (double T : {1e4, 4e4, 3e5, 1e7, 1e9})
+    EXPECT_NEAR(c.u_from_temperature(T), units.u_from_temperature(T, constants::mu_ionised),
+                1e-14 * c.u_from_temperature(T)) << T;
+  EXPECT_NEAR(c.u_from_temperature(5e3), units.u_from_temperature(5e3, constants::mu_neutral),
+              1e-14 * c.u_from_temperature(5e3));
+  // The floor u(1e4 K) = 210.5 (km/s)^2 and T* = 4e4 K at 841.9 (physics.md §1).
+  EXPECT_NEAR(c.u_floor(), 210.5, 0.05);
+  EXPECT_NEAR(c.u_from_temperature(4e4), 841.9, 0.1);
+  // The ionisation plateau between u_neutral(1e4 K) and u_ionised(1e4 K) reads as 1e4 K.
+  EXPECT_EQ(c.temperature(0.5 * (units.u_from_temperature(1e4, constants::mu_neutral) + c.u_floor())), 1e4);
 }
 
 TEST(CoolingThermo, TemperatureAndEnergyAreInverses) {
   const Cooling c(tables(), test_units());
-  for (double Z : {0.0, 1e-5, 4e-4, kSolarZ, 0.05}) {
-    for (double log_t = 3.0; log_t <= 9.5; log_t += 0.0137) {
-      const double T = std::pow(10.0, log_t);
-      const double u = c.u_from_temperature(T, Z);
-      EXPECT_NEAR(c.temperature(u, Z), T, 1e-11 * T) << "Z " << Z << " T " << T;
-    }
-    // u rises strictly with T (needed for a unique T(u)).
-    double prev = 0;
-    for (double log_t = 3.0; log_t <= 9.5; log_t += 0.01) {
-      const double u = c.u_from_temperature(std::pow(10.0, log_t), Z);
-      EXPECT_GT(u, prev);
-      prev = u;
-    }
+  for (double log_t = 3.0; log_t <= 9.5; log_t += 0.0137) {
+    const double T = std::pow(10.0, log_t);
+    const double u = c.u_from_temperature(T);
+    EXPECT_NEAR(c.temperature(u), T, 1e-11 * T) << "T " << T;
   }
-}
-
-TEST(CoolingThermo, EnergyMatchesUnitsConversionWithTheTableMu) {
-  // Cooling's u(T) must be the same relation Units uses, given the same mu.
-  const Units units = test_units();
-  const Cooling c(tables(), units);
-  for (double T : {1e4, 3e5, 1e7}) {
-    const double mu = c.mean_molecular_weight(T, kSolarZ);
-    EXPECT_NEAR(c.u_from_temperature(T, kSolarZ), units.u_from_temperature(T, mu),
-                1e-12 * units.u_from_temperature(T, mu));
+  // u rises strictly with T (needed for a unique T(u)).
+  double prev = 0;
+  for (double log_t = 3.0; log_t <= 9.5; log_t += 0.01) {
+    const double u = c.u_from_temperature(std::pow(10.0, log_t));
+    EXPECT_GT(u, prev);
+    prev = u;
   }
 }
 
@@ -97,7 +85,7 @@ TEST(CoolingThermo, RateAtANodeIsNeNtLambdaOverRhoInCgs) {
       // internal time unit in s with h folded in: (kpc/h)/(km/s)
       const double t_unit_s = units.length_cm / units.velocity_cm_s / units.hubble;
       const double expected = dudt_cgs / 1e10 * t_unit_s;
-      const double u = c.u_from_temperature(std::pow(10.0, log_t), Z);
+      const double u = c.u_from_temperature(std::pow(10.0, log_t));
       EXPECT_NEAR(c.cooling_rate(u, rho, Z), expected, 1e-10 * std::abs(expected)) << name << log_t;
       EXPECT_NEAR(c.cooling_time(u, rho, Z), u / std::abs(expected), 1e-10 * u / std::abs(expected));
       EXPECT_DOUBLE_EQ(c.timestep_limit(u, rho, Z, 0.25), 0.25 * c.cooling_time(u, rho, Z));
@@ -107,7 +95,7 @@ TEST(CoolingThermo, RateAtANodeIsNeNtLambdaOverRhoInCgs) {
 
 TEST(CoolingThermo, RateScalesLinearlyWithDensity) {
   const Cooling c(tables(), test_units());
-  const double u = c.u_from_temperature(2e6, kSolarZ);
+  const double u = c.u_from_temperature(2e6);
   const double r1 = c.cooling_rate(u, 1e-3, kSolarZ);
   EXPECT_NEAR(c.cooling_rate(u, 3e-3, kSolarZ), 3 * r1, 1e-12 * std::abs(r1));
 }
@@ -115,8 +103,8 @@ TEST(CoolingThermo, RateScalesLinearlyWithDensity) {
 TEST(CoolingThermo, NothingCoolsAtOrBelowTenThousandKelvin) {
   const Cooling c(tables(), test_units());
   for (double Z : {0.0, kSolarZ}) {
-    const double uf = c.u_floor(Z);
-    EXPECT_NEAR(c.temperature(uf, Z), floor_temperature, 1e-9 * floor_temperature);
+    const double uf = c.u_floor();
+    EXPECT_NEAR(c.temperature(uf), floor_temperature, 1e-9 * floor_temperature);
     EXPECT_EQ(c.cooling_rate(uf, 1.0, Z), 0.0);
     EXPECT_EQ(c.cooling_rate(0.5 * uf, 1.0, Z), 0.0);
     EXPECT_TRUE(std::isinf(c.cooling_time(0.5 * uf, 1.0, Z)));
@@ -134,7 +122,7 @@ TEST(CoolingThermo, MetallicityAxisHitsTheTablesAtTheirNodes) {
     const double Z = j == 0 ? 0.0 : kSolarZ * std::pow(10.0, feh);
     for (int i : {5, 26, 60}) {
       const double T = std::pow(10.0, CoolingTables::log_t(i));
-      const double u = c.u_from_temperature(T, Z);
+      const double u = c.u_from_temperature(T);
       const double x_e = t.ne_over_nh(CoolingTables::log_t(i), feh);
       const double x_t = t.nt_over_nh(CoolingTables::log_t(i), feh);
       // du/dt = -(X_H/m_p)^2 rho x_e x_t Λ_N ; compare ratios so units cancel.
@@ -142,7 +130,7 @@ TEST(CoolingThermo, MetallicityAxisHitsTheTablesAtTheirNodes) {
       EXPECT_NEAR(rate_ratio, 0.5, 1e-12);
       const double lam = -c.cooling_rate(u, rho, Z) /
                          (x_e * x_t * t.lambda_n(CoolingTables::log_t(i), feh));
-      const double lam_solar_ref = -c.cooling_rate(c.u_from_temperature(T, kSolarZ), rho, kSolarZ) /
+      const double lam_solar_ref = -c.cooling_rate(c.u_from_temperature(T), rho, kSolarZ) /
                                    (t.ne_over_nh(CoolingTables::log_t(i), 0.0) *
                                     t.nt_over_nh(CoolingTables::log_t(i), 0.0) *
                                     t.lambda_n(CoolingTables::log_t(i), 0.0));
@@ -150,8 +138,8 @@ TEST(CoolingThermo, MetallicityAxisHitsTheTablesAtTheirNodes) {
     }
   }
   // Between zero metals and [Fe/H] = -4 the metal-free table is used unclamped.
-  EXPECT_EQ(c.cooling_rate(c.u_from_temperature(1e5, 1e-7), rho, 1e-7),
-            c.cooling_rate(c.u_from_temperature(1e5, 0.0), rho, 0.0));
+  EXPECT_EQ(c.cooling_rate(c.u_from_temperature(1e5), rho, 1e-7),
+            c.cooling_rate(c.u_from_temperature(1e5), rho, 0.0));
   EXPECT_EQ(c.clamped_count(), 0u);
 }
 
@@ -161,10 +149,10 @@ TEST(CoolingThermo, MetallicityBetweenTablesIsInterpolatedInFeH) {
   const double T = std::pow(10.0, 5.35);
   // [Fe/H] = -3.5: halfway between the metal-free file (at -4) and m-30.
   const double Z = kSolarZ * std::pow(10.0, -3.5);
-  const double u = c.u_from_temperature(T, Z);
+  const double u = c.u_from_temperature(T);
   const double l0 = t.log_ne(0, 27) + t.log_nt(0, 27) + t.log_lambda_n(0, 27);
   const double l1 = t.log_ne(1, 27) + t.log_nt(1, 27) + t.log_lambda_n(1, 27);
-  const double ref = c.cooling_rate(c.u_from_temperature(T, kSolarZ), 1.0, kSolarZ) /
+  const double ref = c.cooling_rate(c.u_from_temperature(T), 1.0, kSolarZ) /
                      std::pow(10.0, t.log_ne(6, 27) + t.log_nt(6, 27) + t.log_lambda_n(6, 27));
   EXPECT_NEAR(c.cooling_rate(u, 1.0, Z) / ref, std::pow(10.0, 0.5 * (l0 + l1)),
               1e-10 * std::pow(10.0, 0.5 * (l0 + l1)));
@@ -173,7 +161,7 @@ TEST(CoolingThermo, MetallicityBetweenTablesIsInterpolatedInFeH) {
 TEST(CoolingThermo, OutOfRangeMetallicityIsClampedCountedAndWarnedOnce) {
   std::vector<std::string> warnings;
   const Cooling c(tables(), test_units(), [&](const std::string& m) { warnings.push_back(m); });
-  const double u = c.u_from_temperature(1e6, kSolarZ);
+  const double u = c.u_from_temperature(1e6);
   const double top = kSolarZ * std::pow(10.0, 0.5);
   const double r_top = c.cooling_rate(u, 1.0, top);
   EXPECT_EQ(c.clamped_count(), 0u);
@@ -189,7 +177,7 @@ TEST(CoolingThermo, OutOfRangeMetallicityIsClampedCountedAndWarnedOnce) {
 
 TEST(CoolingThermo, BadInputToCoolThrows) {
   const Cooling c(tables(), test_units());
-  const double u = c.u_from_temperature(1e6, kSolarZ);
+  const double u = c.u_from_temperature(1e6);
   EXPECT_THROW(c.cool(-1.0, 1.0, 1.0, kSolarZ), Error);
   EXPECT_THROW(c.cool(u, 0.0, 1.0, kSolarZ), Error);
   EXPECT_THROW(c.cool(u, 1.0, -1.0, kSolarZ), Error);
