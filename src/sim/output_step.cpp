@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <algorithm>
+#include <cctype>
 
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/log.hpp"
@@ -105,8 +106,8 @@ Energies Simulation::energies() {
   e.density_renewal = density_renewal_;
   for (double* q : {&e.kinetic, &e.thermal, &e.potential, &e.radiated, &e.decoupling_unbalanced, &e.density_renewal})
     *q = comm_.sum(*q);
-  for (const auto& m : modules_)
-    for (const LogColumn& c : m->energy_columns()) e.module_columns.push_back(comm_.sum(c.value()));
+  for (const auto& module : modules_)
+    for (const LogColumn& c : module->energy_columns()) e.module_columns.push_back(comm_.sum(c.value()));
   for (int k = 0; k < 3; ++k) {
     e.momentum[k] = comm_.sum(e.momentum[k]);
     e.angular_momentum[k] = comm_.sum(e.angular_momentum[k]);
@@ -140,8 +141,14 @@ void Simulation::write_snapshot(const std::string& label) {
   info.config["GRAVITY"] = gravity_on_ ? (grav_.quadrupole ? "tree-quadrupole" : "tree-monopole") : "off";
   info.config["HYDRO"] = hydro_on_ ? "entropy-sph" : "off";
   info.config["MULTIPHASE"] = decoupling_.on ? "entropy-decoupling" : "off";
-  // Every module kind's entry, "off" unless its module is on.
-  for (const char* key : {"COOLING", "STARFORMATION", "FEEDBACK", "CHEMISTRY"}) info.config[key] = "off";
+  // Every module kind's entry ("off" unless its module is on), and those the
+  // format lists whose modules are not written yet.
+  for (const char* key : {"STARFORMATION", "FEEDBACK", "CHEMISTRY"}) info.config[key] = "off";
+  for (const std::string& kind : module_kinds_) {
+    std::string key = kind;
+    for (char& ch : key) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+    info.config[key] = "off";
+  }
   for (const auto& m : modules_) {
     const auto [key, value] = m->config();
     info.config[key] = value;

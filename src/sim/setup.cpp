@@ -31,8 +31,10 @@ Simulation::Simulation(const ParameterSet& params, const Comm& comm, const Modul
 // calls those it knows by name through the typed pointers.
 void Simulation::create_modules(const ModuleCatalog& catalog) {
   const ModuleSetup setup{params_, store_, units_, comm_};
-  for (const ModuleKind& kind : catalog.kinds())
+  for (const ModuleKind& kind : catalog.kinds()) {
+    module_kinds_.push_back(kind.name);
     if (std::unique_ptr<Module> m = kind.create(setup)) modules_.push_back(std::move(m));
+  }
   for (const auto& m : modules_)
     if (auto* c = dynamic_cast<cooling::CoolingModule*>(m.get())) cooling_ = c;
 }

@@ -37,6 +37,7 @@ bool Simulation::step() {
   kick_half(false);
   check_finite();
   cool_gas();
+  ++steps_;
   // 7. Output times are segment ends, where every particle is synchronised.
   if (ti_now_ == time::kSpan) end_segment();
   if (finished_) return false;
@@ -46,7 +47,6 @@ bool Simulation::step() {
   apply_timestep_limiter();
   close_woken_steps();
   kick_half(true);
-  ++steps_;
   if (steps_ % std::uint64_t(progress_every_) == 0) write_progress_line();
   write_timings_line();
   write_domain_line();

@@ -19,6 +19,7 @@
 #include "mpsph/core/params.hpp"
 #include "mpsph/core/particles.hpp"
 #include "mpsph/io/snapshot.hpp"
+#include "mpsph/sim/modules.hpp"
 #include "mpsph/sim/parameter_table.hpp"
 #include "mpsph/sim/simulation.hpp"
 
@@ -49,23 +50,26 @@ struct SceneResult {
   std::filesystem::path out;
   std::uint64_t steps = 0;
   double wall_seconds = 0;
+  std::uint64_t woken = 0;  // wake-ups by the timestep limiter
 };
 
 // Writes `ics` as an HDF5 IC file (units and periodic box from `ic_info`)
 // and runs the Simulation with `keys`: every parameter line except the files.
 inline SceneResult run_scene(const std::string& name, const ParticleStore& ics, const std::string& keys,
-                             const io::SnapshotInfo& ic_info = {}) {
+                             const io::SnapshotInfo& ic_info = {},
+                             const sim::ModuleCatalog& modules = sim::standard_modules()) {
   ensure_mpi();
   const auto dir = scene_dir(name);
   io::write_snapshot(dir / "ics.hdf5", ics, ic_info);
   const std::string text = "InitCondFile " + (dir / "ics.hdf5").string() + "\nOutputDir " + (dir / "out").string() +
                            "\nProgressEvery 1000000000\n" + keys;
-  const ParameterSet params = ParameterSet::parse_text(text, name + ".param", sim::parameter_registry());
+  const ParameterRegistry registry = sim::build_parameter_registry(modules);
+  const ParameterSet params = ParameterSet::parse_text(text, name + ".param", registry);
   Comm comm;
   const double t0 = MPI_Wtime();
-  sim::Simulation s(params, comm);
+  sim::Simulation s(params, comm, modules);
   s.run();
-  return {dir / "out", s.steps(), MPI_Wtime() - t0};
+  return {dir / "out", s.steps(), MPI_Wtime() - t0, s.woken()};
 }
 
 inline SceneResult run_gravity_scene(const std::string& name, const ParticleStore& ics, const std::string& keys) {

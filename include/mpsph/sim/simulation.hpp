@@ -73,6 +73,7 @@ class Simulation final : private RunAccess {
 
   double time() const override;
   std::uint64_t steps() const { return steps_; }
+  std::uint64_t woken() const { return n_woken_; }  // wake-ups so far (this rank)
   bool finished() const { return finished_; }
   std::string summary() const;
   ParticleStore& particles() { return store_; }
@@ -183,6 +184,7 @@ class Simulation final : private RunAccess {
   gravity::GravityParams grav_;
   sph::Params sph_;
   sph::DecouplingParams decoupling_;  // multiphase decoupling (off: standard SPH)
+  std::vector<std::string> module_kinds_;     // every kind of the catalogue, on or off
   std::vector<std::unique_ptr<Module>> modules_;
   std::vector<int> module_area_;              // timings.txt area of each module
   cooling::CoolingModule* cooling_ = nullptr;  // null: cooling off
