@@ -12,6 +12,8 @@ GAMMA = 5.0 / 3.0
 HYDROGEN_MASS_FRACTION = 0.76
 MU_NEUTRAL = 4.0 / (1.0 + 3.0 * HYDROGEN_MASS_FRACTION)
 MU_IONISED = 4.0 / (3.0 + 5.0 * HYDROGEN_MASS_FRACTION)
+# The T <-> u convention switches from MU_NEUTRAL to MU_IONISED here (physics.md §1).
+IONISATION_TEMPERATURE_K = 1.0e4
 
 # Julian year as used by the snapshot spec for the StarFormationRate conversion
 # factor (section 8.2: 1.989e33 / 3.15576e7); readers only compare it to 0.1 %.

@@ -129,7 +129,7 @@ def snapshot_profiles(snap: Snapshot, *, edges_kpc=DEFAULT_EDGES_KPC, a_critical
         mass_stars=s["Masses"] if has_stars else None,
         edges=np.asarray(edges_kpc, float), time=snap.time)
     if not snap.comoving:  # the code time unit is h^-1 U_L / U_V
-        prof.time_gyr = snap.time * snap.units.time_s / (1e9 * c.SECONDS_PER_JULIAN_YEAR)
+        prof.time_gyr = snap.units.time_in_gyr(snap.time)
     return prof
 
 

@@ -139,27 +139,70 @@ def _make_particles(rng, *, n_gas, n_dm, n_star, comoving, box, time, units, hub
     return parts
 
 
+def _apply_fields(parts, fields, units) -> None:
+    """Replace or add the given arrays and restore the spec's consistency rules
+    the replacement may break: Entropy and Temperature follow Density and
+    InternalEnergy, and Hydrogen = 1 - Helium - Z with the metals scaled to Z
+    when only Metallicity was given (Metallicity = 1 - H - He, section 8.5)."""
+    g = c.GAMMA
+    for t, given in fields.items():
+        d = parts.setdefault(t, {})
+        d.update({k: np.asarray(v) for k, v in given.items()})
+        if t == 0 and ({"Density", "InternalEnergy"} & given.keys()):
+            rho = d["Density"].astype(np.float64)
+            u = d["InternalEnergy"].astype(np.float64)
+            if "Entropy" not in given:
+                d["Entropy"] = (g - 1.0) * u * rho ** (1.0 - g)
+            if "Temperature" not in given:
+                d["Temperature"] = (u * units.velocity_cm_s**2 * (g - 1.0) * c.MU_IONISED
+                                    * c.PROTON_MASS_G / c.BOLTZMANN_CGS)
+        if "Metallicity" in given and not any(k.startswith("ElementAbundance/") for k in given):
+            z = np.asarray(given["Metallicity"], dtype=np.float32).astype(np.float64)
+            if "ElementAbundance/Helium" in d:
+                he = d["ElementAbundance/Helium"].astype(np.float64)
+                d["ElementAbundance/Hydrogen"] = (1.0 - he - z).astype(np.float32)
+                for el, w in _METAL_WEIGHTS.items():
+                    d[f"ElementAbundance/{el}"] = (w * z).astype(np.float32)
+
+
 def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
                              hubble: float = 0.7, n_gas: int = 200, n_dm: int = 300,
                              n_star: int = 50, seed: int = 1, model_fields: bool = True,
                              dm_mass: float = 1e-3, units: Units = GADGET_UNITS,
-                             compression: bool = False) -> SyntheticSnapshot:
+                             compression: bool = False, time: float = 0.5,
+                             fields: dict[int, dict[str, np.ndarray]] | None = None,
+                             parameters: dict | None = None) -> SyntheticSnapshot:
     """Write a synthetic snapshot named like ``path`` = ``<dir>/<base>_NNN.hdf5``.
 
     ``nfiles > 1`` writes ``<dir>/snapdir_NNN/<base>_NNN.<i>.hdf5`` instead.
     ``comoving=True`` gives a periodic comoving box (a = 0.5, flat LCDM); the
     default is an isolated, non-comoving run (BoxSize 0, Omegas 0, Time 0.5).
-    Gas and stars carry individual masses; dark matter uses MassTable[1].
+    Gas and stars carry individual masses; dark matter uses MassTable[1]
+    unless ``fields`` gives it ``Masses``.
+
+    ``fields[t][name]`` replaces or adds arrays (e.g. ``Potential``, or
+    hand-chosen masses, velocities and metallicities for tests with exact
+    answers); the particle count of a type given there is the length of its
+    arrays, overriding ``n_gas``/``n_dm``/``n_star``. The random arrays are
+    drawn first, so the same seed gives the same values for what is not
+    replaced. ``parameters`` adds or replaces ``/Parameters`` entries.
     """
     outdir, base, snapnum = _split_path(Path(path))
+    fields = fields or {}
+    counts = {t: len(next(iter(d.values()))) for t, d in fields.items() if d}
+    n_gas, n_dm, n_star = counts.get(0, n_gas), counts.get(1, n_dm), counts.get(4, n_star)
     rng = np.random.default_rng(seed)
-    time = 0.5
     box = 100.0 if comoving else 0.0
     parts = _make_particles(rng, n_gas=n_gas, n_dm=n_dm, n_star=n_star, comoving=comoving,
                             box=box, time=time, units=units, hubble=hubble,
                             model_fields=model_fields)
+    _apply_fields(parts, fields, units)
+    for t, d in parts.items():  # store exactly what goes to disk as the truth
+        cat = field_catalogue(t, comoving)
+        for name in d:
+            d[name] = np.asarray(d[name], dtype=cat[name].dtypes[0])
     mass_table = [0.0] * NTYPES
-    if n_dm:
+    if n_dm and "Masses" not in parts.get(1, {}):
         mass_table[1] = dm_mass
     cosmo = (0.3, 0.7, 0.045) if comoving else (0.0, 0.0, 0.0)
     params = {
@@ -181,6 +224,7 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
         "DesNumNgb": 32,
         "MultiphaseAlpha": 50.0,
         "StarFormationEfficiency": 0.1,
+        **(parameters or {}),
     }
     config = {
         "SPH_KERNEL": "cubic", "GAMMA": c.GAMMA, "DOUBLEPRECISION": 1, "NTYPES": float(NTYPES),

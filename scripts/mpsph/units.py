@@ -24,6 +24,15 @@ class Units:
     def time_s(self) -> float:
         return self.length_cm / self.velocity_cm_s
 
+    def time_in_gyr(self, t):
+        """Code time of a non-comoving run in h^-1 Gyr (Julian years).
+
+        The code time unit is h^-1 U_L/U_V (physics.md §1: t_phys = t U_t / h),
+        so t U_t is already in h^-1 seconds: 0.97779 h^-1 Gyr per code unit
+        with the default units. S06 quotes its times in h^-1 Gyr.
+        """
+        return t * self.time_s / (1e9 * c.SECONDS_PER_JULIAN_YEAR)
+
     @property
     def density_cgs(self) -> float:
         return self.mass_g / self.length_cm**3

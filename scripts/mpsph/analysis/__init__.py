@@ -5,14 +5,14 @@ snapshots) unless a docstring says otherwise.
 """
 
 from .entropy import (a_crit, density_to_internal, entropy_from_u, hot_cold_split,
-                      temperature_from_u, u_from_temperature)
+                      mu_for_temperature, temperature_from_u, u_from_temperature)
 from .frame import (angular_momentum_axis, disc_frame, rotation_to_z, shrinking_sphere_centre)
 from .phase import phase_diagram
 from .profiles import annulus_areas, cylindrical_radius, hot_fraction_profile, surface_density_profile
 
 __all__ = [
-    "a_crit", "density_to_internal", "entropy_from_u", "hot_cold_split", "temperature_from_u",
-    "u_from_temperature", "angular_momentum_axis", "disc_frame", "rotation_to_z",
+    "a_crit", "density_to_internal", "entropy_from_u", "hot_cold_split", "mu_for_temperature",
+    "temperature_from_u", "u_from_temperature", "angular_momentum_axis", "disc_frame", "rotation_to_z",
     "shrinking_sphere_centre", "phase_diagram", "annulus_areas", "cylindrical_radius",
     "hot_fraction_profile", "surface_density_profile",
 ]

@@ -8,6 +8,14 @@ from .. import constants as c
 from ..units import GADGET_UNITS, Units
 
 
+def mu_for_temperature(temperature_k) -> float | np.ndarray:
+    """μ of the code's T ↔ u convention (physics.md §1, core/units.hpp ``gas_u``):
+    fully ionised primordial gas at T ≥ 1e4 K, neutral below."""
+    t = np.asarray(temperature_k, dtype=np.float64)
+    mu = np.where(t >= c.IONISATION_TEMPERATURE_K, c.MU_IONISED, c.MU_NEUTRAL)
+    return float(mu) if mu.ndim == 0 else mu
+
+
 def u_from_temperature(temperature_k, mu: float = c.MU_IONISED, units: Units = GADGET_UNITS,
                        gamma: float = c.GAMMA):
     """Specific internal energy in code units: u = k_B T / ((γ-1) μ m_p) / U_V²."""
@@ -37,7 +45,8 @@ def a_crit(temperature_k: float = 2.0 * c.T_STAR_K, density_cgs: float = 0.1 * c
            gamma: float = c.GAMMA) -> float:
     """S06 critical entropy A_crit = A(T = 2T*, ρ = 0.1ρ*) in code units.
 
-    Use the same μ (T ↔ u convention) as the code that wrote the snapshot;
+    Use the same μ (T ↔ u convention) as the code that wrote the snapshot
+    (:func:`mu_for_temperature` gives mpsph's: μ_ionised at 2T* = 8e4 K);
     physics.md §1 gives 1.470e6 for μ_ionised and h = 0.7.
     """
     u = u_from_temperature(temperature_k, mu, units, gamma)
