@@ -44,7 +44,7 @@ from . import constants as c
 from .analysis import (MetalBudget, a_crit, centre_of_mass_velocity, entropy_from_u, hot_cold_split, metal_budget,
                        mu_for_temperature, unbound_mask)
 from .sfrlog import SfrSummary, plot_sfr, read_sfr, summarise
-from .snapshot import Snapshot, load
+from .snapshot import Snapshot, load, snapshot_pieces
 from .units import Units
 
 PAPER_CSV = Path(__file__).resolve().parents[2] / "data" / "paper" / "paper_table1.csv"
@@ -125,8 +125,6 @@ def list_snapshots(run_dir, base: str = "snapshot") -> list[Path]:
 
 def snapshot_time_gyr(path) -> tuple[float, float]:
     """(code time, h^-1 Gyr) from a snapshot's header, without reading particles."""
-    from .snapshot import snapshot_pieces
-
     with h5py.File(snapshot_pieces(path)[0], "r") as f:
         t = float(f["Header"].attrs["Time"])
         units = Units.from_attrs(f["Units"].attrs if "Units" in f else f["Parameters"].attrs)
