@@ -48,7 +48,8 @@ def read_energy(path) -> dict[str, np.ndarray]:
     with path.open() as f:
         header = f.readline()
     names = header.lstrip("#").split()
-    if tuple(names) != COLUMNS:
+    # The Simulation's own columns come first; physics modules append theirs.
+    if tuple(names[:len(COLUMNS)]) != COLUMNS:
         raise ValueError(f"{path}: unexpected columns {names}; this reader knows {list(COLUMNS)}")
     data = np.loadtxt(path, ndmin=2)
     if data.shape[0] < 2:

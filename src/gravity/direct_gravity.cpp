@@ -49,8 +49,8 @@ void direct_gravity(std::span<const Vec3> pos, std::span<const double> mass, std
         const double dx = xs[j] - xi, dy = ys[j] - yi, dz = zs[j] - zi;
         p += ms[j] * spline_potential(dx * dx + dy * dy + dz * dz, std::max(hi, hs[j]));
       }
-      // Remove the self-energy m_i phi(0; h_i) = -2.8 m_i / h_i.
-      potential[i] = G * (p + 2.8 * ms[i] / hi);
+      // Remove the self-energy m_i phi(0; h_i) = -m_i / eps_i = -kSplinePerPlummer m_i / h_i.
+      potential[i] = G * (p + kSplinePerPlummer * ms[i] / hi);
     }
   }
 }

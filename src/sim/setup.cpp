@@ -186,6 +186,7 @@ void Simulation::add_fields() {
     col_.entropy = &store_.get<double>(sph::field::entropy);
     col_.entropy_rate = &store_.get<double>(sph::field::entropy_rate);
     col_.density = &store_.get<double>(sph::field::density);
+    col_.hsml = &store_.get<double>(sph::field::hsml);
   }
 }
 

@@ -499,7 +499,7 @@ void Simulation::check_finite() {
                           std::to_string(vel[i][1]) + ", " + std::to_string(vel[i][2]) + ")";
       if (hydro_on_ && i < store_.n_gas())
         state += ", A = " + std::to_string((*col_.entropy)[i]) + ", rho = " + std::to_string((*col_.density)[i]) +
-                 ", h = " + std::to_string(store_.get<double>(sph::field::hsml)[i]);
+                 ", h = " + std::to_string((*col_.hsml)[i]);
       fail("particle ID " + std::to_string(store_.id()[i]) + " (type " + std::to_string(store_.type()[i]) +
            ") became non-finite at step " + std::to_string(steps_) + ", t = " + std::to_string(time()) + ": " + state);
     }

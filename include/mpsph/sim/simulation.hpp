@@ -225,6 +225,7 @@ class Simulation final : private RunAccess {
     std::vector<double>* entropy_mid = nullptr; // A at the midpoint of the step (what the kicks advance)
     std::vector<double>* entropy_rate = nullptr;
     std::vector<double>* density = nullptr;
+    std::vector<double>* hsml = nullptr;
     std::vector<Vec3>* vpred = nullptr;         // predicted velocity of gas
   } col_;
   std::vector<std::size_t> active_, active_gas_;
