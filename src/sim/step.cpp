@@ -27,16 +27,8 @@ bool Simulation::step() {
   // 2. Trees at the drifted positions, rebuilt or refitted (multi-rank: a
   // rebuild first moves particles that left their rank's domain).
   build_tree();
-  // 3-5. Forces for the active particles: SPH density, gravity, SPH forces.
-  compute_density();
-  compute_gravity(grav_.opening);
-  compute_hydro_forces();
-  collect_forces();
-  // 6. Close the active particles' steps: v and A now refer to this time;
-  // then what the closed steps radiated.
-  kick_half(false);
-  check_finite();
-  cool_gas();
+  // 3-6. Forces for the active particles, then close their steps.
+  close_active_steps();
   ++steps_;
   // 7. Output times are segment ends, where every particle is synchronised.
   if (ti_now_ == time::kSpan) end_segment();
@@ -55,6 +47,19 @@ bool Simulation::step() {
     finished_ = true;
   }
   return !finished_;
+}
+
+// Forces for the active particles (SPH density, gravity, SPH forces), then
+// the closing half kick (v and A now refer to this time) and what the closed
+// steps radiated.
+void Simulation::close_active_steps() {
+  compute_density();
+  compute_gravity(grav_.opening);
+  compute_hydro_forces();
+  collect_forces();
+  kick_half(false);
+  check_finite();
+  cool_gas();
 }
 
 // Start-up: forces for everyone at TimeBegin (GADGET-2: a geometric-criterion
@@ -406,46 +411,35 @@ void Simulation::apply_timestep_limiter() {
 // than the limiter asked for; then they open their steps with the others.
 void Simulation::close_woken_steps() {
   if (!comm_.any(!woken_now_.empty())) return;
-  std::vector<std::size_t> woken = std::move(woken_now_);
-  std::vector<int> cap = std::move(woken_cap_);
+  // (index order, as the loops expect; each with the bin the limiter allows it)
+  std::vector<std::pair<std::size_t, int>> woken;
+  for (std::size_t k = 0; k < woken_now_.size(); ++k) woken.emplace_back(woken_now_[k], woken_cap_[k]);
   woken_now_.clear();
   woken_cap_.clear();
-  std::vector<std::size_t> order(woken.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return woken[a] < woken[b]; });
-  std::vector<std::size_t> sorted(woken.size());
-  std::vector<int> sorted_cap(woken.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    sorted[k] = woken[order[k]];
-    sorted_cap[k] = cap[order[k]];
-  }
+  std::sort(woken.begin(), woken.end());
+  std::vector<std::size_t> late(woken.size());
+  for (std::size_t k = 0; k < woken.size(); ++k) late[k] = woken[k].first;
   std::vector<std::size_t> was_active = std::move(active_);
-  active_ = sorted;
-  active_gas_.clear();
-  for (std::size_t i : active_)
-    if (i < store_.n_gas()) active_gas_.push_back(i);
+  set_active(late);
   if (distributed_) {
     // The replica holds these particles' state from before the wake-up.
-    w_active_ = replica_.to_world(active_);
-    w_active_gas_ = replica_.to_world(active_gas_);
     const auto timer = timed(Area::communication);
     replica_.share(store_, active_, w_active_, world_, comm_);
   }
-  compute_density();
-  compute_gravity(grav_.opening);
-  compute_hydro_forces();
-  collect_forces();
-  kick_half(false);
-  check_finite();
-  cool_gas();
+  close_active_steps();
   new_timesteps();
-  for (std::size_t k = 0; k < active_.size(); ++k)
-    (*bin_)[active_[k]] = std::uint8_t(std::min<int>((*bin_)[active_[k]], sorted_cap[k]));
-  // Back to one active set, in index order, for the opening kick.
+  for (const auto& [i, cap] : woken) (*bin_)[i] = std::uint8_t(std::min<int>((*bin_)[i], cap));
+  // Back to one active set for the opening kick.
   std::vector<std::size_t> merged;
-  merged.reserve(was_active.size() + active_.size());
-  std::merge(was_active.begin(), was_active.end(), active_.begin(), active_.end(), std::back_inserter(merged));
-  active_ = std::move(merged);
+  merged.reserve(was_active.size() + late.size());
+  std::merge(was_active.begin(), was_active.end(), late.begin(), late.end(), std::back_inserter(merged));
+  set_active(std::move(merged));
+}
+
+// active_ and the lists derived from it: its gas, and on several ranks both
+// in replica indices (the replica must be this step's).
+void Simulation::set_active(std::vector<std::size_t> active) {
+  active_ = std::move(active);
   active_gas_.clear();
   for (std::size_t i : active_)
     if (i < store_.n_gas()) active_gas_.push_back(i);

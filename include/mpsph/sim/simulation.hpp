@@ -100,6 +100,7 @@ class Simulation final : private RunAccess {
   // step that ends now (wake_into_bin returned true), then they join the
   // active set for the opening kick.
   void close_woken_steps();
+  void set_active(std::vector<std::size_t> active);
   // Softenings, index lists and column handles after particles were added,
   // removed or re-ordered: the one place that follows the store.
   void on_store_changed();
@@ -110,6 +111,7 @@ class Simulation final : private RunAccess {
   void create_modules(const ModuleCatalog& catalog);
   // the step's pieces (step.cpp)
   void start_up();
+  void close_active_steps();
   void drift_to(time::Tick ti);
   void decompose_if_needed();
   void build_tree(bool store_permuted = false);

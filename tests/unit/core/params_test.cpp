@@ -20,14 +20,8 @@ using mpsph::ParamType;
 
 ParamSpec spec(const std::string& name, ParamType t, std::optional<std::string> def, double lo = -1e300,
                double hi = 1e300) {
-  ParamSpec s;
-  s.name = name;
-  s.type = t;
-  s.default_value = std::move(def);
-  s.min = lo;
-  s.max = hi;
+  ParamSpec s = mpsph::param::num(name.c_str(), t, std::move(def), lo, hi, "", "", "test");
   s.help = "help for " + name;
-  s.module = "test";
   return s;
 }
 
