@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 #include "mpsph/core/constants.hpp"
@@ -37,6 +38,11 @@ void Simulation::create_modules(const ModuleCatalog& catalog) {
   }
   for (const auto& m : modules_)
     if (auto* c = dynamic_cast<cooling::CoolingModule*>(m.get())) cooling_ = c;
+  // timings.txt areas: the step's own (the multi-rank ones come last in
+  // kAreaNames, so Area values are indices), then one per module.
+  const std::size_t n_areas = distributed_ ? std::size(kAreaNames) : std::size_t(Area::domain);
+  for (std::size_t k = 0; k < n_areas; ++k) timers_.area(kAreaNames[k]);
+  for (const auto& m : modules_) module_area_.push_back(timers_.area(m->name()));
 }
 
 void Simulation::on_store_changed() {

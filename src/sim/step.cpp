@@ -71,11 +71,6 @@ void Simulation::start_up() {
   segment_ = 1;
   seg_ = {sync_times_[0], sync_times_[1]};
   ti_now_ = 0;
-  // (the multi-rank areas come last in kAreaNames, so Area values are indices)
-  const std::size_t n_areas = distributed_ ? std::size(kAreaNames) : std::size_t(Area::domain);
-  for (std::size_t k = 0; k < n_areas; ++k) timers_.area(kAreaNames[k]);
-  module_area_.clear();
-  for (const auto& m : modules_) module_area_.push_back(timers_.area(m->name()));
   if (comm_.root()) {
     std::filesystem::create_directories(out_dir_);
     params_.write_used_values(out_dir_ / "parameters-usedvalues");
