@@ -222,17 +222,27 @@ void write_snapshot(const std::filesystem::path& path, const ParticleStore& stor
       const std::size_t n = store.count(t);
       if (n == 0) continue;
       h5::Handle g = h5::create_group(file.id(), "PartType" + std::to_string(t));
-      for (const std::vector<OutputField>* table : {&output_fields(), &info.module_fields})
-      for (const auto& f : *table) {
-        if (!(f.type_mask & (1u << t))) continue;
-        const ColumnBase* col = nullptr;
-        for (const ColumnBase* c : store.columns())
-          if (c->name() == f.column_name()) col = c;
-        if (!col) continue;
-        if (!mem_type_matches(f, *col) || col->family() != f.family)
-          throw Error("internal: particle field " + f.column_name() + " does not match the output-field table");
-        const std::size_t off = f.family == Family::All ? first : f.family == Family::Gas ? 0 : 0;
-        write_field(g.id(), f, *col, off, n, info.units);
+      for (const std::vector<OutputField>* table : {&output_fields(), &info.module_fields}) {
+        for (const auto& f : *table) {
+          if (!(f.type_mask & (1u << t))) continue;
+          const ColumnBase* col = nullptr;
+          for (const ColumnBase* c : store.columns())
+            if (c->name() == f.column_name()) col = c;
+          if (!col) continue;
+          if (!mem_type_matches(f, *col) || col->family() != f.family)
+            throw Error("internal: particle field " + f.column_name() + " does not match the output-field table");
+          const std::size_t off = f.family == Family::All ? first : 0;
+          // "Group/Name" datasets (ElementAbundance/Iron, ...) live in a subgroup.
+          if (const auto slash = f.name.find('/'); slash != std::string::npos) {
+            const std::string sub = f.name.substr(0, slash);
+            h5::Handle sg = h5::exists(g.id(), sub) ? h5::open_group(g.id(), sub) : h5::create_group(g.id(), sub);
+            OutputField leaf = f;
+            leaf.name = f.name.substr(slash + 1);
+            write_field(sg.id(), leaf, *col, off, n, info.units);
+          } else {
+            write_field(g.id(), f, *col, off, n, info.units);
+          }
+        }
       }
       first += n;
     }

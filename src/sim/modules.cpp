@@ -1,6 +1,8 @@
 #include "mpsph/sim/modules.hpp"
 
+#include "mpsph/chemistry/module.hpp"
 #include "mpsph/cooling/module.hpp"
+#include "mpsph/starform/module.hpp"
 #include "mpsph/core/error.hpp"
 #include "mpsph/sim/parameter_table.hpp"
 
@@ -17,6 +19,8 @@ const ModuleCatalog& standard_modules() {
   static const ModuleCatalog catalog = [] {
     ModuleCatalog c;
     c.add(cooling::module_kind());
+    c.add(starform::module_kind());
+    c.add(chemistry::module_kind());
     return c;
   }();
   return catalog;

@@ -123,6 +123,14 @@ void Simulation::write_energy_line() {
   energy_log_.line(line);
 }
 
+void Simulation::write_sfr_line() {
+  if (!starform_ && !chemistry_) return;
+  std::string line = fmt("%.10g", time());
+  for (const auto& m : modules_)
+    for (const LogColumn& c : m->sfr_columns()) line += " " + fmt("%.8e", comm_.sum(c.value()));
+  sfr_log_.line(line);
+}
+
 void Simulation::write_snapshot(const std::string& label) {
   const auto timer = timed(Area::io);
   if (hydro_on_) {

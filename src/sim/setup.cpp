@@ -37,7 +37,16 @@ void Simulation::create_modules(const ModuleCatalog& catalog) {
     if (std::unique_ptr<Module> m = kind.create(setup)) modules_.push_back(std::move(m));
   }
   for (const auto& m : modules_)
+  {
     if (auto* c = dynamic_cast<cooling::CoolingModule*>(m.get())) cooling_ = c;
+    if (auto* sf = dynamic_cast<starform::StarFormationModule*>(m.get())) starform_ = sf;
+    if (auto* ch = dynamic_cast<chemistry::ChemistryModule*>(m.get())) chemistry_ = ch;
+  }
+  if (starform_ && gravity_on_ && !(eps_type_[4] > 0)) {
+    const std::string c = std::to_string(params_.get_int("SofteningClassOfPartType4"));
+    throw Error(params_.source() + ": SofteningComovingClass" + c +
+                ": must be > 0, because StarFormationOn makes stars (type 4, softening class " + c + ")");
+  }
   // timings.txt areas: the step's own (the multi-rank ones come last in
   // kAreaNames, so Area values are indices), then one per module.
   const std::size_t n_areas = distributed_ ? std::size(kAreaNames) : std::size_t(Area::domain);
@@ -57,6 +66,7 @@ void Simulation::on_store_changed() {
     dt_gas_.assign(store_.n_gas(), 0.0);
   }
   for (const auto& m : modules_) m->on_store_changed(store_);
+  born_first_ = store_.size();  // (stars born this step are marked again by form_stars)
 }
 
 void Simulation::read_parameters() {
@@ -150,10 +160,10 @@ void Simulation::read_initial_conditions() {
   // per-particle arrays follow the store (on_store_changed).
   auto& eps_type = eps_type_;
   for (int t = 0; t < kNumTypes; ++t) {
-    if (store_.count(t) == 0) continue;
     const long c = p.get_int("SofteningClassOfPartType" + std::to_string(t));
     const std::string key = "SofteningComovingClass" + std::to_string(c);
     eps_type[t] = p.get_double(key);
+    if (store_.count(t) == 0) continue;
     if (gravity_on_ && !(eps_type[t] > 0))
       throw Error(p.source() + ": " + key + ": must be > 0, because the ICs hold " + std::to_string(store_.count(t)) +
                   " particles of type " + std::to_string(t) + " (softening class " + std::to_string(c) + ")");

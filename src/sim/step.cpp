@@ -30,10 +30,15 @@ bool Simulation::step() {
   // 3-6. Forces for the active particles, then close their steps.
   close_active_steps();
   ++steps_;
-  // 7. Output times are segment ends, where every particle is synchronised.
+  // 7. Stars from the gas whose steps closed, and the supernovae of new
+  // stars (SNII) and of stars whose SNIa delay has passed.
+  form_stars();
+  enrich();
+  write_sfr_line();
+  // 8. Output times are segment ends, where every particle is synchronised.
   if (ti_now_ == time::kSpan) end_segment();
   if (finished_) return false;
-  // 8. New steps (criteria + limiter; woken neighbours whose shortened step
+  // 9. New steps (criteria + limiter; woken neighbours whose shortened step
   // ends now get their forces and close it too), then open the steps.
   new_timesteps();
   apply_timestep_limiter();
@@ -79,6 +84,16 @@ void Simulation::start_up() {
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
   for (const auto& m : modules_) info_log_.line("# " + m->summary());
   energy_log_ = LogFile(out_dir_ / "energy.txt", energy_header(), comm_.root());
+  {
+    std::string names = "# time", units = "# units: time=code_time";
+    for (const auto& m : modules_)
+      for (const LogColumn& c : m->sfr_columns()) {
+        names += " " + c.name;
+        units += " " + c.name + "=" + c.unit;
+      }
+    if (names != "# time")
+      sfr_log_ = LogFile(out_dir_ / "sfr.txt", names + "\n" + units + " (one line per step; rates and events of the step, totals since the start)", comm_.root());
+  }
   std::string header = "# step time";
   for (const auto& n : timers_.names()) header += " " + n;
   header += " (wall seconds this step; cumulative totals in the last line of the run)";
@@ -182,7 +197,7 @@ void Simulation::find_active() {
 // permuted, which invalidates the trees' order(). On several ranks the
 // particles change rank only before a build (a refit needs the replica in
 // the order the trees were built from), and the counts are global.
-void Simulation::build_tree(bool store_permuted) {
+void Simulation::build_tree(bool store_permuted, bool may_exchange) {
   active_since_build_ += distributed_ ? comm_.sum(std::uint64_t(active_.size())) : active_.size();
   const std::size_t n_all = distributed_ ? comm_.sum(std::uint64_t(store_.size())) : store_.size();
   const bool full = store_permuted || !trees_built_ || tree_update_frequency_ <= 0 ||
@@ -192,7 +207,7 @@ void Simulation::build_tree(bool store_permuted) {
     trees_built_ = true;
   }
   if (distributed_) {
-    if (full && ti_now_ > 0) {
+    if (full && ti_now_ > 0 && may_exchange) {
       decompose_if_needed();
       find_active();
     }

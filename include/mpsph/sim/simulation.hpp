@@ -18,7 +18,9 @@
 #include "mpsph/core/units.hpp"
 #include "mpsph/domain/decomposition.hpp"
 #include "mpsph/domain/replica.hpp"
+#include "mpsph/chemistry/module.hpp"
 #include "mpsph/cooling/module.hpp"
+#include "mpsph/starform/module.hpp"
 #include "mpsph/gravity/gravity.hpp"
 #include "mpsph/sim/modules.hpp"
 #include "mpsph/sim/outputs.hpp"
@@ -114,7 +116,8 @@ class Simulation final : private RunAccess {
   void close_active_steps();
   void drift_to(time::Tick ti);
   void decompose_if_needed();
-  void build_tree(bool store_permuted = false);
+  // may_exchange: on several ranks a full build may first move particles between ranks.
+  void build_tree(bool store_permuted = false, bool may_exchange = true);
   void build_gravity_tree(bool refit = false);
   void reorder_along_curve();
   void find_active();
@@ -126,6 +129,10 @@ class Simulation final : private RunAccess {
   void kick_half(bool opening);
   void new_timesteps();
   void cool_gas();  // the cooling module, if on, over every closed step
+  // stars_and_metals.cpp: the star-formation module's spawns applied to the
+  // store; the chemistry module's events scattered onto gas neighbours.
+  void form_stars();
+  void enrich();
   void apply_timestep_limiter();
   void end_segment();
   void check_finite();
@@ -135,6 +142,7 @@ class Simulation final : private RunAccess {
   void write_progress_line();
   void write_timings_line();
   void write_domain_line();
+  void write_sfr_line();
   std::string energy_header() const;
   std::string global_bin_summary() const;
   // Wall time of one area of the step for the scope of the returned object.
@@ -190,6 +198,9 @@ class Simulation final : private RunAccess {
   std::vector<std::unique_ptr<Module>> modules_;
   std::vector<int> module_area_;              // timings.txt area of each module
   cooling::CoolingModule* cooling_ = nullptr;  // null: cooling off
+  starform::StarFormationModule* starform_ = nullptr;
+  chemistry::ChemistryModule* chemistry_ = nullptr;
+  std::size_t born_first_ = 0;  // stars from here to the end of the store were born this step
   double radiated_ = 0.0;  // cumulative, this rank
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
   double density_renewal_ = 0.0;        // cumulative, this rank (Energies::density_renewal)
@@ -244,7 +255,7 @@ class Simulation final : private RunAccess {
   double wall_start_ = 0.0;
   long progress_every_ = 1;
 
-  LogFile energy_log_, timings_log_, info_log_;
+  LogFile energy_log_, timings_log_, info_log_, sfr_log_;
 };
 
 }  // namespace mpsph::sim
