@@ -256,12 +256,16 @@ void Simulation::reorder_along_curve() {
     reorder_local_along_curve();
     return;
   }
+  // The gravity tree covers every particle; without gravity the gas tree
+  // covers the gas, and the other particles keep their order.
   const tree::Tree& t = gravity_on_ ? tree_ : gas_tree_;
   std::array<std::size_t, kNumTypes> begin{};
   for (int k = 1; k < kNumTypes; ++k) begin[k] = begin[k - 1] + store_.count(k - 1);
   std::vector<std::size_t> order(store_.size());
   auto fill = begin;
   for (std::uint32_t i : t.order()) order[fill[store_.type()[i]]++] = i;
+  if (!gravity_on_)
+    for (std::size_t i = store_.n_gas(); i < store_.size(); ++i) order[fill[store_.type()[i]]++] = i;
   store_.permute(order);
   on_store_changed();
   for (std::size_t i = 0; i < active_.size(); ++i) active_[i] = i;

@@ -6,6 +6,7 @@
 // at synchronised times) and the last snapshot.
 
 #include <filesystem>
+#include <memory>
 #include <array>
 #include <fstream>
 #include <sstream>
@@ -52,6 +53,30 @@ struct SceneResult {
   double wall_seconds = 0;
   std::uint64_t woken = 0;  // wake-ups by the timestep limiter
 };
+
+// A scene whose Simulation stays alive after the run, for tests that inspect
+// the particles in double precision or a module's own counters.
+struct LiveScene {
+  std::filesystem::path out;
+  std::unique_ptr<ParameterRegistry> registry;
+  std::unique_ptr<ParameterSet> params;
+  std::unique_ptr<sim::Simulation> sim;
+};
+inline LiveScene start_scene(const std::string& name, const ParticleStore& ics, const std::string& keys,
+                             const io::SnapshotInfo& ic_info = {},
+                             const sim::ModuleCatalog& modules = sim::standard_modules()) {
+  ensure_mpi();
+  LiveScene s;
+  const auto dir = scene_dir(name);
+  io::write_snapshot(dir / "ics.hdf5", ics, ic_info);
+  const std::string text = "InitCondFile " + (dir / "ics.hdf5").string() + "\nOutputDir " + (dir / "out").string() +
+                           "\nProgressEvery 1000000000\n" + keys;
+  s.out = dir / "out";
+  s.registry = std::make_unique<ParameterRegistry>(sim::build_parameter_registry(modules));
+  s.params = std::make_unique<ParameterSet>(ParameterSet::parse_text(text, name + ".param", *s.registry));
+  s.sim = std::make_unique<sim::Simulation>(*s.params, Comm(), modules);
+  return s;
+}
 
 // Writes `ics` as an HDF5 IC file (units and periodic box from `ic_info`)
 // and runs the Simulation with `keys`: every parameter line except the files.

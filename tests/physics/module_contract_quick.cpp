@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "example_module.hpp"
+#include "gas_box.hpp"
 #include "gravity_scene.hpp"
 #include "hydro_tests.hpp"
 #include "ic_writer.hpp"
@@ -24,43 +25,14 @@
 namespace mpsph {
 namespace {
 
-const Units kUnits{3.085678e21, 1.989e43, 1e5, 0.7};
+using scene::Box;
+using scene::kUnits;
+using scene::make_box;
+using scene::read_gas_column;
 
 cooling::Cooling make_cooling() {
   static const auto tables = cooling::CoolingTables::load(std::filesystem::path(MPSPH_TEST_DATA_DIR) / "cooling/sd93");
   return cooling::Cooling(tables, kUnits);
-}
-
-// A static periodic lattice of gas at hydrogen density n_h and temperature T
-// (the code's T <-> u convention): no pressure gradients, so only cooling
-// changes u.
-struct Box {
-  ParticleStore ics;
-  io::SnapshotInfo info;
-  double rho = 0, u = 0;
-};
-Box make_box(double n_h, double T) {
-  Box b;
-  ics::LatticeOptions opt;
-  opt.n_per_side = 8;
-  opt.box = 10.0;
-  const double rho_cgs = n_h * constants::proton_mass_g / constants::hydrogen_mass_fraction;
-  opt.density = rho_cgs / (kUnits.density_cgs() * kUnits.hubble * kUnits.hubble);
-  b.rho = opt.density;
-  b.u = kUnits.gas_u(T);
-  opt.pressure = constants::gamma_minus_1 * opt.density * b.u;
-  ics::to_store(ics::make_lattice(opt), b.ics);
-  b.info.units = kUnits;
-  b.info.box_size = opt.box;
-  return b;
-}
-
-std::vector<double> read_gas_column(const std::filesystem::path& snapshot, const std::string& name) {
-  h5::Handle f = h5::open_file(snapshot.string());
-  h5::Handle g = h5::open_group(f.id(), "PartType0");
-  std::vector<double> v(h5::dataset_shape(g.id(), name).n);
-  h5::read_dataset(g.id(), name, H5T_NATIVE_DOUBLE, v.data());
-  return v;
 }
 
 std::string first_line(const std::filesystem::path& file) {

@@ -64,6 +64,8 @@ class ChemistryModule final : public Module {
   void on_store_changed(ParticleStore& store) override;
 
   const Yields& yields() const { return yields_; }
+  // Net mass produced per species on this rank so far (ejecta minus what the stars were made of).
+  const Composition& produced() const { return produced_; }
   // Code energy of one supernova (SupernovaEnergy, h folded in).
   double supernova_energy() const { return e_sn_; }
   // Neighbours that share a star's ejecta (DesNumNgb).

@@ -1,0 +1,57 @@
+#pragma once
+// A static periodic lattice of gas for the module scenes (cooling, star
+// formation, enrichment): uniform density and temperature, no pressure
+// gradients, h = 0.7 units; and reading one dataset of a snapshot.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hydro_tests.hpp"
+#include "ic_writer.hpp"
+#include "mpsph/core/constants.hpp"
+#include "mpsph/core/particles.hpp"
+#include "mpsph/io/hdf5.hpp"
+#include "mpsph/io/snapshot.hpp"
+
+namespace mpsph::scene {
+
+inline const Units kUnits{3.085678e21, 1.989e43, 1e5, 0.7};
+
+// A static periodic lattice of gas at hydrogen density n_h and temperature T
+// (the code's T <-> u convention), side `side` (code length), n_per_side^3
+// particles: no pressure gradients, so nothing moves unless a module acts.
+struct Box {
+  ParticleStore ics;
+  io::SnapshotInfo info;
+  double rho = 0, u = 0;
+};
+inline Box make_box(double n_h, double T, double side = 10.0, int n_per_side = 8) {
+  Box b;
+  ics::LatticeOptions opt;
+  opt.n_per_side = n_per_side;
+  opt.box = side;
+  const double rho_cgs = n_h * constants::proton_mass_g / constants::hydrogen_mass_fraction;
+  opt.density = rho_cgs / (kUnits.density_cgs() * kUnits.hubble * kUnits.hubble);
+  b.rho = opt.density;
+  b.u = kUnits.gas_u(T);
+  opt.pressure = constants::gamma_minus_1 * opt.density * b.u;
+  ics::to_store(ics::make_lattice(opt), b.ics);
+  b.info.units = kUnits;
+  b.info.box_size = opt.box;
+  return b;
+}
+
+inline std::vector<double> read_column(const std::filesystem::path& snapshot, int type, const std::string& name) {
+  h5::Handle f = h5::open_file(snapshot.string());
+  h5::Handle g = h5::open_group(f.id(), "PartType" + std::to_string(type));
+  std::vector<double> v(h5::dataset_shape(g.id(), name).n);
+  h5::read_dataset(g.id(), name, H5T_NATIVE_DOUBLE, v.data());
+  return v;
+}
+
+inline std::vector<double> read_gas_column(const std::filesystem::path& snapshot, const std::string& name) {
+  return read_column(snapshot, 0, name);
+}
+
+}  // namespace mpsph::scene
