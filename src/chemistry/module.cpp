@@ -15,6 +15,8 @@ namespace mpsph::chemistry {
 namespace {
 
 constexpr std::uint64_t kStream = 0x1a;  // the random stream of SNIa delays
+// How late an SNIa may come, as a fraction of the shortest delay.
+constexpr double kSniaResolution = 1e-2;
 // The nine species yt and pynbody know inside ElementAbundance (docs/snapshot-format.md §8.5).
 constexpr bool core_element(int s) { return s != species::S && s != species::Ca && s != species::Other; }
 
@@ -224,13 +226,13 @@ std::vector<OutputField> ChemistryModule::output_fields() const {
 }
 
 // A star with its SNIa ahead steps no further than that time, down to a
-// thousandth of the shortest delay: the event comes at the first step end
-// at or after its time, at most that much late.
+// hundredth of the shortest delay: the event comes at the first step end at
+// or after its time, at most that much late (1 Myr for the 0.1 Gyr default).
 double ChemistryModule::timestep_limit(const ParticleStore& store, std::size_t i) const {
   if (i < store.star_begin()) return std::numeric_limits<double>::infinity();
   const double t_ia = (*snia_time_)[i - store.star_begin()];
   if (t_ia < 0) return std::numeric_limits<double>::infinity();
-  const double resolution = 1e-3 * (delay_min_ > 0 ? delay_min_ : delay_max_ > 0 ? delay_max_ : 1.0);
+  const double resolution = kSniaResolution * (delay_min_ > 0 ? delay_min_ : delay_max_ > 0 ? delay_max_ : 1.0);
   return std::max(t_ia - time_, resolution);
 }
 

@@ -35,6 +35,9 @@ make_ic() {  # make_ic SCENE FILE
     plummer) "$mpsph_ic" plummer --n 2000 --unit-mass 4.62481714628297e38 --output "$2" > /dev/null ;;
     collapse) "$mpsph_ic" collapse --ngas 1000 --output "$2" > /dev/null ;;
     multiphase) "$mpsph_ic" collapse --ngas 1000 --output "$2" > /dev/null ;;
+    # 10^3 gas at 10 rho* (h = 0.7) and 10^4 K: stars form from the first steps
+    starbox) "$mpsph_ic" lattice --n-per-side 10 --box 10 --density 2.1101775e-3 --pressure 0.29613 \
+               --output "$2" > /dev/null ;;
   esac
 }
 
@@ -44,6 +47,9 @@ lines_of() {
     plummer) printf '%s\n' "${plummer_lines[@]}" ;;
     collapse) printf '%s\n' "${collapse_lines[@]}" ;;
     multiphase) printf '%s\n' "${collapse_lines[@]}" "DecouplingOn 1" "CoolingOn 1" ;;
+    starbox) printf '%s\n' "TimeMax 0.08" "GravityOn 0" "BoxSize 10" "HubbleParam 0.7" "SofteningComovingClass0 0.01" \
+               "MaxSizeTimestep 0.002" "StarFormationOn 1" "StarFormationConvergentFlow 0" "ChemistryOn 1" \
+               "ChemistrySNIaDelayMin 0.05" "ChemistrySNIaDelayMax 0.06" ;;
   esac
 }
 
@@ -73,6 +79,9 @@ case $case_name in
   plummer_ranks_agree) ranks_agree plummer ;;
   collapse_ranks_agree) ranks_agree collapse ;;
   multiphase_cooling_ranks_agree) ranks_agree multiphase ;;
+  # star formation and enrichment: spawning, IDs and the scatter of ejecta onto
+  # gas of other ranks (masses and IDs compared exactly)
+  starform_enrichment_ranks_agree) ranks_agree starbox ;;
 
   same_ranks_bit_identical)
     make_ic collapse ic.hdf5

@@ -211,8 +211,8 @@ TEST(Enrichment, SNIaComeAtTheirDelayAfterBirthAndNotBefore) {
     // not before: every SNIa so far belongs to a star born at least `delay` ago
     // (sfr.txt prints 9 digits; one star's events are ~1e-3 of these sums)
     EXPECT_LE(cum1a[i], 0.3 * cum2_at(t[i] - delay) * (1 + 1e-6) + 1e-9) << "t = " << t[i];
-    // and at its time, to the module's resolution of 1e-3 of the delay
-    EXPECT_GE(cum1a[i], 0.3 * cum2_at(t[i] - delay * (1 + 1.001e-3)) * (1 - 1e-6) - 1e-9) << "t = " << t[i];
+    // and at its time, to the module's resolution of 1e-2 of the delay
+    EXPECT_GE(cum1a[i], 0.3 * cum2_at(t[i] - delay * (1 + 1.001e-2)) * (1 - 1e-6) - 1e-9) << "t = " << t[i];
   }
 }
 
