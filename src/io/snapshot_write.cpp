@@ -106,9 +106,12 @@ void write_field(hid_t group, const OutputField& f, const ColumnBase& col, std::
   h5::attr(ds.id(), "h-scale-exponent", f.h);
   h5::attr(ds.id(), "a_scaling", aexp);
   h5::attr(ds.id(), "h_scaling", f.h);
-  h5::attr(ds.id(), "length_scaling", f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.L : 0.0);
-  h5::attr(ds.id(), "mass_scaling", f.unit == UnitKind::Code ? f.M : 0.0);
-  h5::attr(ds.id(), "velocity_scaling", f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.V : 0.0);
+  // Exponents of the code units the stored value scales with; Msun/yr is a
+  // mass per time, U_M U_L^-1 U_V.
+  const bool solar = f.unit == UnitKind::SolarMassYr;
+  h5::attr(ds.id(), "length_scaling", solar ? -1.0 : f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.L : 0.0);
+  h5::attr(ds.id(), "mass_scaling", solar ? 1.0 : f.unit == UnitKind::Code ? f.M : 0.0);
+  h5::attr(ds.id(), "velocity_scaling", solar ? 1.0 : f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.V : 0.0);
   h5::attr(ds.id(), "to_cgs", factor);
   h5::attr(ds.id(), "Description", f.description);
 }

@@ -22,26 +22,29 @@ namespace mpsph::sim {
 
 void Simulation::form_stars() {
   if (!starform_) return;
-  ScopedTimer timer(timers_, area_of(starform_));
-  const std::vector<starform::Spawn> spawns = starform_->choose(*this);
-  if (!comm_.any(!spawns.empty())) return;
-  std::vector<std::size_t> parent(spawns.size()), whole;
-  for (std::size_t k = 0; k < spawns.size(); ++k) {
-    parent[k] = spawns[k].gas;
-    if (spawns[k].whole) whole.push_back(spawns[k].gas);
+  {
+    ScopedTimer timer(timers_, area_of(starform_));
+    const std::vector<starform::Spawn> spawns = starform_->choose(*this);
+    if (!comm_.any(!spawns.empty())) return;
+    std::vector<std::size_t> parent(spawns.size()), whole;
+    for (std::size_t k = 0; k < spawns.size(); ++k) {
+      parent[k] = spawns[k].gas;
+      if (spawns[k].whole) whole.push_back(spawns[k].gas);
+    }
+    // The new stars copy their parents (position, velocity, step), so they are
+    // active now and open their first step with the others.
+    const std::size_t first = store_.append_stars(parent);
+    starform_->initialise_stars(store_, first, spawns, time());
+    if (chemistry_) chemistry_->birth(store_, first, parent, time());
+    for (const starform::Spawn& sp : spawns)
+      if (!sp.whole) store_.mass()[sp.gas] -= sp.mass;
+    store_.remove(whole);
+    on_store_changed();
+    born_first_ = store_.size() - spawns.size();
+    find_active();
   }
-  // The new stars copy their parents (position, velocity, step), so they are
-  // active now and open their first step with the others.
-  const std::size_t first = store_.append_stars(parent);
-  starform_->initialise_stars(store_, first, spawns, time());
-  if (chemistry_) chemistry_->birth(store_, first, parent, time());
-  for (const starform::Spawn& sp : spawns)
-    if (!sp.whole) store_.mass()[sp.gas] -= sp.mass;
-  store_.remove(whole);
-  on_store_changed();
-  born_first_ = store_.size() - spawns.size();
-  find_active();
-  // (no exchange between ranks here: the newborn stay where born_first_ says)
+  // New trees over the changed store (timed as "tree"); no exchange between
+  // ranks here, so the newborn stay where born_first_ says.
   build_tree(/*store_permuted=*/true, /*may_exchange=*/false);
 }
 
