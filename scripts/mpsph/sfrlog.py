@@ -100,19 +100,38 @@ def summarise(columns: dict[str, np.ndarray], t_code: float, *, hubble: float,
                       formed_code=formed, formed_msun=None if formed is None else formed * to_msun)
 
 
-def plot_sfr(curves, out, t_mark_gyr: float | None = None) -> None:
-    """SFR [Msun/yr] against t [h^-1 Gyr], one line per (label, t_gyr, sfr) curve."""
+def bin_sfr(t, sfr, width):
+    """Mean SFR in bins of `width` (same time unit as t): the mass formed in
+    each bin over its width. sfr.txt's rates are per step (one line per step,
+    rate = mass formed in that step / its length), so a step-by-step curve is
+    dominated by single spawning events; the bins show the history.
+    Returns (bin centres, mean rates)."""
+    t = np.asarray(t, dtype=float)
+    sfr = np.asarray(sfr, dtype=float)
+    if len(t) < 2:
+        return t, sfr
+    dt = np.diff(t, prepend=t[0])
+    edges = np.arange(0.0, t[-1] + width, width)
+    idx = np.clip(np.searchsorted(edges, t, side="left") - 1, 0, len(edges) - 2)
+    formed = np.bincount(idx, weights=sfr * dt, minlength=len(edges) - 1)
+    return 0.5 * (edges[1:] + edges[:-1]), formed / width
+
+
+def plot_sfr(curves, out, t_mark_gyr: float | None = None, bin_gyr: float = 0.01) -> None:
+    """SFR [Msun/yr] against t [h^-1 Gyr], one line per (label, t_gyr, sfr)
+    curve, averaged in bins of bin_gyr (bin_sfr)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 4))
     for label, t_gyr, sfr in curves:
-        ax.plot(t_gyr, sfr, lw=1.2, label=label)
+        tb, sb = bin_sfr(t_gyr, sfr, bin_gyr)
+        ax.step(tb, sb, where="mid", lw=1.2, label=label)
     if t_mark_gyr is not None:
         ax.axvline(t_mark_gyr, color="0.6", ls=":", lw=1)
     ax.set_xlabel(r"$t$ [$h^{-1}$ Gyr]")
-    ax.set_ylabel(r"SFR [M$_\odot$ yr$^{-1}$]")
+    ax.set_ylabel(rf"SFR [M$_\odot$ yr$^{{-1}}$], mean over {bin_gyr:g} $h^{{-1}}$ Gyr")
     if curves:
         ax.legend(fontsize=8)
     fig.tight_layout()

@@ -112,6 +112,9 @@ void Simulation::enrich() {
       chemistry_->receive(store_, *local, dm, e.vel);
     }
   }
+  // Masses moved from stars to gas: the gravity tree's moments must be
+  // rebuilt, not refitted, at the next step.
+  trees_built_ = false;
 }
 
 }  // namespace mpsph::sim

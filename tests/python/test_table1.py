@@ -276,3 +276,14 @@ def test_python_dash_m_runs(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "mpsph.table1", str(tmp_path / "missing")], env=env,
                          capture_output=True, text=True, cwd=tmp_path)
     assert bad.returncode == 2 and "not a directory" in bad.stderr
+
+
+def test_bin_sfr_gives_the_mass_formed_per_bin_over_its_width():
+    from mpsph.sfrlog import bin_sfr
+    # steps of 0.001 over [0, 0.1]; one step in each bin of 0.02 forms 2 units, the others none
+    t = np.arange(1, 101) * 0.001
+    sfr = np.zeros_like(t)
+    sfr[[4, 24, 44, 64, 84]] = 2.0 / 0.001
+    centres, rate = bin_sfr(t, sfr, 0.02)
+    np.testing.assert_allclose(centres, [0.01, 0.03, 0.05, 0.07, 0.09])
+    np.testing.assert_allclose(rate, np.full(5, 2.0 / 0.02), rtol=1e-12)
