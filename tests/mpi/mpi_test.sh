@@ -46,7 +46,11 @@ lines_of() {
     sedov) printf '%s\n' "${sedov_lines[@]}" ;;
     plummer) printf '%s\n' "${plummer_lines[@]}" ;;
     collapse) printf '%s\n' "${collapse_lines[@]}" ;;
-    multiphase) printf '%s\n' "${collapse_lines[@]}" "DecouplingOn 1" "CoolingOn 1" ;;
+    # past the first free fall (issue 20): the outer shell reaches the centre at t ~ 0.56 h^-1 Gyr,
+    # the inner gas has collapsed, cooled and decoupled by t = 0.3
+    multiphase) printf '%s\n' "TimeMax 0.3" "MaxSizeTimestep 0.01" "SofteningComovingClass0 0.75" \
+                  "SofteningComovingClass1 1.5" "DesNumNgb 32" "MaxNumNgbDeviation 2" "HubbleParam 0.7" \
+                  "DecouplingOn 1" "CoolingOn 1" ;;
     starbox) printf '%s\n' "TimeMax 0.08" "GravityOn 0" "BoxSize 10" "HubbleParam 0.7" "SofteningComovingClass0 0.01" \
                "MaxSizeTimestep 0.002" "StarFormationOn 1" "StarFormationConvergentFlow 0" "ChemistryOn 1" \
                "ChemistrySNIaDelayMin 0.05" "ChemistrySNIaDelayMax 0.06" ;;

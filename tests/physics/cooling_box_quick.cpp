@@ -1,6 +1,8 @@
 // A uniform periodic box of hot gas cooling radiatively through the full
 // Simulation (issue 7): total energy + radiated is conserved to round-off at
-// every step, and no particle goes below the 10^4 K floor.
+// every step, no particle goes below the 10^4 K floor, and (issue 20) the
+// thermal energy follows an independent integration of the cooling ODE, so
+// that wrong rates fail the test, not only a broken energy ledger.
 
 #include <gtest/gtest.h>
 
@@ -77,6 +79,51 @@ TEST(CoolingBox, TotalPlusRadiatedIsConservedAndNothingCrossesTheFloor) {
       for (std::size_t i = 0; i < b.end.n_gas(); ++i)
         ASSERT_GE(cool.temperature(u[i]), 1e4 * (1 - 1e-6)) << "particle " << i;
       EXPECT_LT(cool.temperature(u[0]), 1.5e4);
+      // The history against RK4 on du/dt = -Lambda(u, rho, Z)/rho at the box's
+      // SPH density (a static lattice: nothing else changes u), compared in
+      // time: for each energy.txt line, when the reference reaches the same
+      // u. Implicit steps of dt_max lag by about a step; a rate off by a
+      // factor f moves every crossing by (1 - 1/f) of its time.
+      const auto& rho = b.end.get<double>("Density");
+      double m = 0, rho_mean = 0;
+      for (std::size_t i = 0; i < b.end.n_gas(); ++i) {
+        m += b.end.mass()[i];
+        rho_mean += rho[i] / double(b.end.n_gas());
+      }
+      std::vector<double> t_ref{b.rows.front()[0]}, u_ref{b.rows.front()[2] / m};
+      const double h = 1e-6;
+      while (u_ref.back() > 1.2 * cool.u_floor() && t_ref.back() < b.rows.back()[0]) {
+        const double uu = u_ref.back();
+        const double k1 = cool.cooling_rate(uu, rho_mean, z);
+        const double k2 = cool.cooling_rate(uu + 0.5 * h * k1, rho_mean, z);
+        const double k3 = cool.cooling_rate(uu + 0.5 * h * k2, rho_mean, z);
+        const double k4 = cool.cooling_rate(uu + h * k3, rho_mean, z);
+        u_ref.push_back(uu + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4));
+        t_ref.push_back(t_ref.back() + h);
+      }
+      double worst_lag = 0;
+      int compared = 0;
+      for (const auto& r : b.rows) {
+        const double us = r[2] / m;
+        if (us < 1.5 * cool.u_floor()) break;
+        std::size_t k = 0;
+        while (k + 1 < u_ref.size() && u_ref[k + 1] > us) ++k;
+        if (k + 1 >= u_ref.size()) break;
+        const double tc = t_ref[k] + (u_ref[k] - us) / (u_ref[k] - u_ref[k + 1]) * h;
+        worst_lag = std::max(worst_lag, std::abs(tc - r[0]));
+        ++compared;
+      }
+      const double t_half = t_ref.back();
+      std::printf("  history vs RK4: worst time lag %.3e over %d lines (dt_max %.0e, reference reaches 1.2 u_floor "
+                  "at t = %.3e)\n", worst_lag, compared, dt_max, t_half);
+      // Only the metal-free box with short steps has enough energy.txt lines
+      // (every 5e-4) on the way down; measured lag 6.4e-5 (commit 3700087+),
+      // bound a step and a half plus 2 % of the cooling time (4.2e-4), while a
+      // 10 % rate error would lag by ~1e-3.
+      if (z == 0.0 && dt_max < 1e-3) {
+        ASSERT_GE(compared, 10);
+        EXPECT_LT(worst_lag, 1.5 * dt_max + 0.02 * t_half);
+      }
     }
   }
 }
