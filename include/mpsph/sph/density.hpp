@@ -40,7 +40,17 @@ struct DensityReport {
   std::size_t n_bisected = 0;     // particles that needed at least one bisection step
   std::size_t n_at_floor = 0;     // accepted at H = min_hsml with too many neighbours
   std::size_t n_bracket_collapsed = 0;  // accepted because the bracket shrank below 1e-3 L
+  // Decoupled particles that found too few coupled neighbours and counted
+  // all of them instead (kDecoupledGrowthLimit below).
+  std::size_t n_decoupling_fallback = 0;
 };
+
+// A decoupled particle whose H would grow beyond this factor in one call
+// while it still sees fewer than a quarter of DesNumNgb coupled neighbours
+// has (almost) none near it — a hot particle among cold gas only, as
+// supernova heating makes them: it counts all its neighbours this time, as in
+// standard SPH, instead of searching the whole volume for coupled ones.
+inline constexpr double kDecoupledGrowthLimit = 100.0;
 
 namespace detail {
 
@@ -144,6 +154,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
 
   for (const std::size_t i : active)
     if (i >= g.n) throw Error("SPH density: active index " + std::to_string(i) + " is not a gas particle");
+  std::vector<std::size_t> fallback;  // (decoupled runs) particles with almost no coupled neighbour
   visit_gas_targets(finder, g, active, false, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
     double h = g.hsml[i];
@@ -186,6 +197,12 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
         bisected = true;
       }
       h_new = std::max(h_new, p.min_hsml);
+      if constexpr (Excl::enabled) {
+        if (h_new > kDecoupledGrowthLimit * h_start && double(s.n_ngb) < 0.25 * n0) {
+          fallback.push_back(i);  // done again below, counting everyone
+          return;
+        }
+      }
       if (!std::isfinite(h_new) || h_new > p.max_hsml_growth * h_start || (p.max_hsml > 0.0 && h_new > p.max_hsml))
         detail::density_failure(g, i,
                                 s.n_ngb == 0 ? "found no neighbours (smoothing length runs away)"
@@ -204,6 +221,15 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
     g.div_v[i] = -s.div / s.rho;
     g.curl_v[i] = std::sqrt(s.curl[0] * s.curl[0] + s.curl[1] * s.curl[1] + s.curl[2] * s.curl[2]) / s.rho;
   });
+  if constexpr (Excl::enabled) {
+    if (!fallback.empty()) {
+      // (a second call, so that the decoupled loop's code is that of the standard one)
+      const DensityReport again = compute_density(store, finder, p, std::span<const std::size_t>(fallback));
+      rep.n_decoupling_fallback += fallback.size();
+      rep.total_passes += again.total_passes;
+      rep.max_passes = std::max(rep.max_passes, again.max_passes);
+    }
+  }
   return rep;
 }
 

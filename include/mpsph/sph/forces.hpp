@@ -125,7 +125,10 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
 
     g.acc[i] = acc;
     g.dadt[i] = 0.5 * (p.gamma - 1.0) / std::pow(rhoi, p.gamma - 1.0) * dadt_sum;
-    g.vsig_max[i] = vsig_max;
+    // A particle with no (coupled) pair still carries its own sound: the
+    // Courant step never exceeds H / c_i. With any pair, c_i + c_j > c_i, so
+    // this bound never binds there (standard SPH is unchanged).
+    g.vsig_max[i] = std::max(vsig_max, ci);
     rep.n_pairs += pairs;
     rep.n_limited += limited;
     if (!dt_gas.empty()) rep.unbalanced_energy += mi * termi * unbalanced_sum * dt_gas[i];
