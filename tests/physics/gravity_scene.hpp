@@ -78,6 +78,30 @@ inline LiveScene start_scene(const std::string& name, const ParticleStore& ics, 
   return s;
 }
 
+// Parameter text `base` with each "Key value" line of `overrides` replacing
+// the line of the same key (or appended): for runs that vary one setting.
+inline std::string override_keys(const std::string& base, const std::string& overrides) {
+  auto key_of = [](const std::string& line) { return line.substr(0, line.find_first_of(" \t")); };
+  std::vector<std::string> lines;
+  std::istringstream b(base);
+  for (std::string l; std::getline(b, l);)
+    if (!l.empty()) lines.push_back(l);
+  std::istringstream o(overrides);
+  for (std::string l; std::getline(o, l);) {
+    if (l.empty()) continue;
+    bool replaced = false;
+    for (auto& x : lines)
+      if (key_of(x) == key_of(l)) {
+        x = l;
+        replaced = true;
+      }
+    if (!replaced) lines.push_back(l);
+  }
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
 // Writes `ics` as an HDF5 IC file (units and periodic box from `ic_info`)
 // and runs the Simulation with `keys`: every parameter line except the files.
 inline SceneResult run_scene(const std::string& name, const ParticleStore& ics, const std::string& keys,
