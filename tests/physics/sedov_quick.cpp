@@ -6,55 +6,11 @@
 #include <cmath>
 #include <vector>
 
-#include "gravity_scene.hpp"
-#include "hydro_tests.hpp"
-#include "ic_writer.hpp"
-#include "sph_driver.hpp"
+#include "sedov_scene.hpp"
 
 using namespace mpsph;
 
-namespace {
-constexpr double kXi0 = 1.15167;
-
-struct Shock {
-  double r_peak, rho_peak, r_half;
-};
-
-// Radial mass-weighted density profile about the box centre in bins of
-// width dr; the shock is placed at the density peak, and also at the outer
-// half-maximum point (less sensitive to the peak's SPH smoothing).
-Shock measure(ParticleStore& s, double centre, double dr, double r_max) {
-  const std::size_t nb = static_cast<std::size_t>(r_max / dr);
-  std::vector<double> mrho(nb, 0.0), m(nb, 0.0);
-  const auto& rho = s.get<double>(sph::field::density);
-  for (std::size_t i = 0; i < s.n_gas(); ++i) {
-    const auto& x = s.pos()[i];
-    const double r = std::sqrt((x[0] - centre) * (x[0] - centre) + (x[1] - centre) * (x[1] - centre) +
-                               (x[2] - centre) * (x[2] - centre));
-    const std::size_t b = static_cast<std::size_t>(r / dr);
-    if (b >= nb) continue;
-    mrho[b] += s.mass()[i] * rho[i];
-    m[b] += s.mass()[i];
-  }
-  Shock sh{0, 0, 0};
-  std::size_t peak = 0;
-  for (std::size_t b = 0; b < nb; ++b) {
-    if (m[b] > 0 && mrho[b] / m[b] > sh.rho_peak) {
-      sh.rho_peak = mrho[b] / m[b];
-      peak = b;
-    }
-  }
-  sh.r_peak = (peak + 0.5) * dr;
-  const double half = 1.0 + 0.5 * (sh.rho_peak - 1.0);
-  for (std::size_t b = peak; b < nb; ++b) {
-    if (m[b] > 0 && mrho[b] / m[b] < half) {
-      sh.r_half = b * dr;
-      break;
-    }
-  }
-  return sh;
-}
-}  // namespace
+using namespace mpsph::sedov_scene;
 
 TEST(SedovBlast, ShockRadiusWithinFivePercentOfSelfSimilar) {
   ics::SedovOptions opt;
@@ -86,54 +42,46 @@ TEST(SedovBlast, ShockRadiusWithinFivePercentOfSelfSimilar) {
   EXPECT_GT(sh.rho_peak, 2.0);  // a real shock, not a smeared wave (exact jump 4)
 }
 
-namespace {
-struct SimSedov {
-  double err, r_half, energy_drift, wall;
-  std::uint64_t steps;
-};
-// Through the Simulation with individual time bins: the cold background sits
-// on the longest steps while the blast needs ~1e-4, so without the
-// Saitoh-Makino limiter the shock runs into sleeping particles.
-SimSedov run_sim_sedov(bool limiter) {
-  ics::SedovOptions opt;
-  opt.n_per_side = 32;
-  const auto ic = ics::make_sedov(opt);
-  ParticleStore s;
-  ics::to_store(ic.particles, s);
-  const std::string name = limiter ? "sedov_limiter" : "sedov_nolimiter";
-  io::SnapshotInfo info;
-  info.box_size = opt.box;
-  const scene::SceneResult res = scene::run_scene(
-      name, s,
-      "GravityOn 0\nBoxSize 1\nTimeMax 0.05\nTimeBetSnapshot 0.05\nTimeBetStatistics 0.05\nMaxSizeTimestep 0.01\n"
-      "CourantFac 0.15\nSofteningComovingClass0 0.01\nTimestepLimiter " + std::string(limiter ? "1" : "0") + "\n",
-      info);
-  const auto& dir = res.out;
-  const double wall = res.wall_seconds;
-  const auto rows = scene::read_energy(dir);
-  ParticleStore end;
-  scene::read_last_snapshot(dir, end);
-  const double dx = opt.box / static_cast<double>(opt.n_per_side);
-  const Shock sh = measure(end, 0.5 * opt.box, 0.25 * dx, 0.5 * opt.box);
-  const double r_exact = kXi0 * std::pow(ic.injected_energy * 0.05 * 0.05 / opt.density, 0.2);
-  const double drift = rows.size() >= 2 ? rows.back()[4] / rows.front()[4] - 1 : 0.0;
-  return {std::abs(sh.r_half - r_exact) / r_exact, sh.r_half, drift, wall, res.steps};
-}
-}  // namespace
 
+// Bounds (sedov_scene.hpp) at the production tolerances (CourantFac 0.15,
+// ngb +-2), from the measurements in docs/validation.md (energy +3.0%, shock
+// +1.2% at the bin edge, +1.5% interpolated):
+// - energy: |dE/E| <= 3.5%. The legitimate variations measured moved it to
+//   +2.8% (MaxSizeTimestep 0.001) .. +3.2% (TimeBetStatistics 0.005; 2 ranks:
+//   identical); 3.5% is the largest of them + 0.3%. Without the limiter +22%.
+// - shock: the half-maximum radius interpolated between bin centres (the
+//   bin edge itself moves in steps of 2.2% of R) within 3% of R. The same
+//   variations (and CourantFac 0.075, ngb +-0.01, DesNumNgb 48) put it at
+//   +0.5% .. +2.2%; without the limiter +4.5%, with ArtBulkViscConst 0.4 /
+//   1.6 at -9.3% / +5.8%: all fail.
+// The limiter-off run must fail the energy bound by far (3x); the bin-edge
+// radius keeps the acceptance bound of 5%. sedov_slow.cpp checks that the
+// variations named here fall where they are said to.
 TEST(SedovBlast, SimulationNeedsTheTimestepLimiter) {
-  const SimSedov on = run_sim_sedov(true), off = run_sim_sedov(false);
-  std::printf("Sedov through the Simulation: limiter on: R %.4f (err %.3f), energy drift %+.3f, %llu steps; "
-              "off: R %.4f (err %.3f), energy drift %+.3f\n",
-              on.r_half, on.err, on.energy_drift, static_cast<unsigned long long>(on.steps), off.r_half, off.err,
-              off.energy_drift);
+  const SimSedov on = run_sim_sedov("sedov_limiter"), off = run_sim_sedov("sedov_nolimiter", "TimestepLimiter 0");
   sph::scene::write_error_row("sedov_simulation", 32768, "shock_radius_rel_t0.05", on.err, on.wall,
                               static_cast<long>(on.steps));
+  sph::scene::write_error_row("sedov_simulation", 32768, "shock_radius_interp_rel_t0.05", std::abs(on.err_lin),
+                              on.wall, static_cast<long>(on.steps));
+  sph::scene::write_error_row("sedov_simulation", 32768, "energy_rel_t0.05", std::abs(on.energy_drift), on.wall,
+                              static_cast<long>(on.steps));
+  EXPECT_LE(std::abs(on.energy_drift), kEnergyBound);
+  EXPECT_LE(std::abs(on.err_lin), kShockBound);
   EXPECT_LT(on.err, 0.05);
-  // Without the limiter the shock runs into particles on long steps: the
-  // energy error grows ~9x (measured +2.5% with, +22% without). The half-
-  // maximum radius is too coarse a measure (one bin = 2.2%) to separate them.
   EXPECT_GT(std::abs(off.energy_drift), 3.0 * std::abs(on.energy_drift));
+}
+
+// The +3% energy error of the production run is the two tolerances, not a
+// leak: halving CourantFac alone gives +1.9%, ngb +-0.01 alone +1.1%, both
+// together +0.24% (measured). Bound 0.5%, twice that: a tolerance-independent
+// error (an unpaired force, a wrong kick) above 0.5% fails, and so would
+// either tolerance alone.
+TEST(SedovBlast, SimulationEnergyErrorVanishesWithTheTolerances) {
+  const SimSedov tight = run_sim_sedov("sedov_tight", "CourantFac 0.075\nMaxNumNgbDeviation 0.01");
+  sph::scene::write_error_row("sedov_simulation_tight", 32768, "energy_rel_t0.05", std::abs(tight.energy_drift),
+                              tight.wall, static_cast<long>(tight.steps));
+  EXPECT_LE(std::abs(tight.energy_drift), 0.005);
+  EXPECT_LE(std::abs(tight.err_lin), kShockBound);
 }
 
 // Error against run time at the two lower resolutions (the 32^3 row comes
