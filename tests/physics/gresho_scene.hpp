@@ -18,6 +18,9 @@
 
 namespace mpsph::gresho_scene {
 
+// Absolute bound on L1(v_phi) at 16^3, t = 0.4, derived in gresho_quick.cpp.
+inline constexpr double kL1Bound16 = 0.25;
+
 struct GreshoResult {
   std::size_t n;
   double l1;          // mean |v_phi - v_exact(R)| over particles with R < 0.5
