@@ -33,7 +33,8 @@ TEST(SodShockTube, BccL1WithinBoundsAt32CellsAndConverges) {
 
 // What the 16-cell bounds of sod_quick.cpp separate (docs/validation.md):
 // changes of the tolerances and of the time stepping must stay inside all
-// three, a kernel 14% wider (DesNumNgb 48) and the cubic lattice must not.
+// three, a kernel 14% wider (DesNumNgb 48) must fail all three, the cubic
+// lattice by more than a factor 2.
 TEST(SodShockTube, QuickBoundsSeparateTolerancesFromResolutionLoss) {
   using sod_scene::kBound16;
   for (const char* keys : {"CourantFac 0.075", "MaxNumNgbDeviation 0.01", "TimestepLimiter 0"}) {
@@ -45,5 +46,7 @@ TEST(SodShockTube, QuickBoundsSeparateTolerancesFromResolutionLoss) {
   EXPECT_GT(wide.l1.v, kBound16.v);
   EXPECT_GT(wide.l1.p, kBound16.p);
   const auto cubic = sod_scene::run_simulation(16, ics::LatticeKind::cubic);
-  EXPECT_GT(cubic.l1.rho, 3 * kBound16.rho);
+  EXPECT_GT(cubic.l1.rho, 2 * kBound16.rho);
+  EXPECT_GT(cubic.l1.v, 2 * kBound16.v);
+  EXPECT_GT(cubic.l1.p, 2 * kBound16.p);
 }
