@@ -7,6 +7,7 @@ as a Markdown table (the last row wins when a (scene, N, metric) repeats, so a
 re-run test replaces its earlier measurement).
 
 usage: plot_hydro_errors.py hydro_errors.csv out.png [--table] [--scenes sod,sedov,gresho]
+                             [--metrics L1_density,L1_vphi]  (plot only; the table keeps every metric)
 """
 import argparse
 import csv
@@ -67,6 +68,7 @@ def main(argv=None):
     ap.add_argument("png")
     ap.add_argument("--table", action="store_true", help="print a Markdown table of the rows")
     ap.add_argument("--scenes", default="", help="comma-separated scenes to keep (default: all)")
+    ap.add_argument("--metrics", default="", help="comma-separated metric prefixes to plot (default: all)")
     a = ap.parse_args(argv)
     rows = read_rows(a.csv)
     if a.scenes:
@@ -74,7 +76,11 @@ def main(argv=None):
         rows = [r for r in rows if r["scene"] in keep]
     if not rows:
         sys.exit(f"plot_hydro_errors: no rows in {a.csv}")
-    plot(rows, a.png)
+    prefixes = [m for m in a.metrics.split(",") if m]
+    plotted = [r for r in rows if not prefixes or any(r["metric"].startswith(m) for m in prefixes)]
+    if not plotted:
+        sys.exit(f"plot_hydro_errors: no rows with metrics {a.metrics}")
+    plot(plotted, a.png)
     if a.table:
         print(markdown(rows))
 
