@@ -58,3 +58,24 @@ TEST(NohImplosion, QuickBoundsSeparateTolerancesFromWrongDissipation) {
     EXPECT_FALSE(noh_scene::within(noh_scene::run_noh(12, p), noh_scene::kBound12))
         << "ArtBulkViscConst " << p.art_visc << " DesNumNgb " << p.des_num_ngb;
 }
+
+// Opt-in, ~25 CPU-minutes (run with --gtest_also_run_disabled_tests
+// --gtest_filter='NohImplosion.DISABLED_*'): the rows of docs/validation.md
+// beyond the two test resolutions. 16 and 40 cells/R (268 096 particles):
+// the plateau keeps rising and the shock keeps moving in, but at 40 cells/R
+// the shock is still 15.6% outside r_s (the 10% is not reached).
+// At 20 cells/R the energy error is the neighbour-number tolerance's
+// (ngb +-0.01: 2.6x smaller; CourantFac 0.075: 1.2x), while at 12 cells/R
+// it was the time step's (noh_quick.cpp).
+TEST(NohImplosion, DISABLED_ConvergenceTo40CellsPerRadiusAndEnergyError) {
+  const auto r16 = noh_scene::run_noh(16), r20 = noh_scene::run_noh(20), r40 = noh_scene::run_noh(40);
+  EXPECT_GT(r20.plateau, r16.plateau);
+  EXPECT_GT(r40.plateau, r20.plateau);
+  EXPECT_LT(r40.r_shock, r20.r_shock);
+  sph::Params ngb, courant;
+  ngb.max_num_ngb_deviation = 0.01;
+  courant.courant = 0.075;
+  const auto n20 = noh_scene::run_noh(20, ngb), c20 = noh_scene::run_noh(20, courant);
+  EXPECT_LT(std::abs(n20.energy_drift), 0.5 * std::abs(r20.energy_drift));
+  EXPECT_LT(std::abs(c20.energy_drift), std::abs(r20.energy_drift));
+}
