@@ -35,7 +35,7 @@ void declare(ParameterRegistry& r) {
             "shortest SNIa delay after a star's birth (physical)", "chemistry"));
   r.add(dbl("ChemistrySNIaDelayMax", std::string("1.0"), 0, 1e3, "Gyr",
             "longest SNIa delay; each star draws one delay uniformly in [min, max]", "chemistry"));
-  r.add(dbl("SupernovaEnergy", std::string("1e51"), 0, 1e60, "erg", "energy of one supernova (SNII or SNIa)",
+  r.add(dbl("EnergyPerSN", std::string("1e51"), 0, 1e60, "erg", "energy of one supernova (SNII or SNIa)",
             "chemistry"));
   r.add(integer("ChemistrySeed", "2", 0, 1e18, "seed of the SNIa delays", "chemistry"));
 }
@@ -61,7 +61,7 @@ ModuleKind module_kind() { return {"chemistry", &declare, &create}; }
 ChemistryModule::ChemistryModule(const ModuleSetup& s)
     : yields_(load_yields(s.params)),
       units_(s.units),
-      e_sn_(s.units.energy_from_erg(s.params.get_double("SupernovaEnergy"))),
+      e_sn_(s.units.energy_from_erg(s.params.get_double("EnergyPerSN"))),
       seed_(std::uint64_t(s.params.get_int("ChemistrySeed"))),
       n_ngb_(int(std::lround(s.params.get_double("DesNumNgb")))),
       msun_per_mass_(s.units.mass_to_g(1.0) / constants::solar_mass_g) {
@@ -240,7 +240,7 @@ std::vector<LogColumn> ChemistryModule::energy_columns() const {
   return {{"sn_energy_produced", "energy", [this] { return energy_total_; }}};
 }
 
-std::vector<LogColumn> ChemistryModule::sfr_columns() const {
+std::vector<LogColumn> ChemistryModule::step_columns() const {
   const double erg_per_energy = units_.energy_cgs() / units_.hubble;
   std::vector<LogColumn> c = {
       {"snii_events", "count", [this] { return snii_step_; }},

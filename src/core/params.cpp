@@ -183,6 +183,7 @@ ParameterSet ParameterSet::parse_text(const std::string& text, const std::string
     }
     ps.text_[key] = value;
     ps.set_in_file_[key] = true;
+    ps.line_[key] = lineno;
   }
   for (const auto& s : reg.specs()) {
     if (ps.text_.count(s.name)) continue;
@@ -234,6 +235,11 @@ const std::string& ParameterSet::get_string(const std::string& name) const {
 }
 
 bool ParameterSet::was_set(const std::string& name) const { return set_in_file_.count(name) > 0; }
+
+std::string ParameterSet::where(const std::string& name) const {
+  if (auto it = line_.find(name); it != line_.end()) return source_ + ":" + std::to_string(it->second) + ": " + name;
+  return source_ + ": " + name + " (default)";
+}
 
 void ParameterSet::set(const std::string& name, const std::string& value) {
   const ParamSpec* s = reg_->find(name);

@@ -46,8 +46,6 @@ const std::vector<OutputField>& output_fields() {
        "dimensionless", "metal mass fraction inherited at birth", "chemistry", "StarMetallicity"},
       {"PhaseFlag", Family::Gas, kGas, MemType::U8, DiskType::U8, 0, 0, 0, 0, 0, UnitKind::None, "dimensionless",
        "phase by the decoupling criterion at output: 0 diffuse/hot, 1 cold/dense", "multiphase"},
-      {"HotPhaseReservoirEnergy", Family::Gas, kGas, MemType::Double, DiskType::F64, 0, 1, 2, 0, -1,
-       UnitKind::Code, "erg", "SN energy stored by a cold particle, pending promotion", "feedback"},
       {"ProgenitorParticleID", Family::Star, kStar, MemType::U64, DiskType::U64, 0, 0, 0, 0, 0, UnitKind::None,
        "dimensionless", "ID of the gas particle the star formed from", "starform"},
   };

@@ -2,6 +2,7 @@
 
 #include "mpsph/chemistry/module.hpp"
 #include "mpsph/cooling/module.hpp"
+#include "mpsph/feedback/module.hpp"
 #include "mpsph/starform/module.hpp"
 #include "mpsph/core/error.hpp"
 #include "mpsph/sim/parameter_table.hpp"
@@ -21,6 +22,7 @@ const ModuleCatalog& standard_modules() {
     c.add(cooling::module_kind());
     c.add(starform::module_kind());
     c.add(chemistry::module_kind());
+    c.add(feedback::module_kind());
     return c;
   }();
   return catalog;

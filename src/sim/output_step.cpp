@@ -47,6 +47,8 @@ constexpr EnergyColumn kEnergyColumns[] = {
     {"total+radiated", "energy", "%.12e", [](const Energies& e) { return e.total_with_radiated(); }},
     {"decoupling_unbalanced", "energy", "%.6e", [](const Energies& e) { return e.decoupling_unbalanced; }},
     {"density_renewal", "energy", "%.6e", [](const Energies& e) { return e.density_renewal; }},
+    {"injected", "energy", "%.12e", [](const Energies& e) { return e.injected; }},
+    {"total+radiated-injected", "energy", "%.12e", [](const Energies& e) { return e.conserved(); }},
 };
 }  // namespace
 
@@ -104,7 +106,9 @@ Energies Simulation::energies() {
   e.radiated = radiated_;
   e.decoupling_unbalanced = decoupling_unbalanced_;
   e.density_renewal = density_renewal_;
-  for (double* q : {&e.kinetic, &e.thermal, &e.potential, &e.radiated, &e.decoupling_unbalanced, &e.density_renewal})
+  e.injected = feedback_ ? feedback_->injected() : 0.0;
+  for (double* q : {&e.kinetic, &e.thermal, &e.potential, &e.radiated, &e.decoupling_unbalanced, &e.density_renewal,
+                    &e.injected})
     *q = comm_.sum(*q);
   for (const auto& module : modules_)
     for (const LogColumn& c : module->energy_columns()) e.module_columns.push_back(comm_.sum(c.value()));
@@ -123,12 +127,12 @@ void Simulation::write_energy_line() {
   energy_log_.line(line);
 }
 
-void Simulation::write_sfr_line() {
-  if (!starform_ && !chemistry_) return;
-  std::string line = fmt("%.10g", time());
-  for (const auto& m : modules_)
-    for (const LogColumn& c : m->sfr_columns()) line += " " + fmt("%.8e", comm_.sum(c.value()));
-  sfr_log_.line(line);
+void Simulation::write_step_logs() {
+  for (StepLog& l : step_logs_) {
+    std::string line = fmt("%.10g", time());
+    for (const LogColumn& c : l.columns) line += " " + fmt("%.15e", comm_.sum(c.value()));
+    l.log.line(line);
+  }
 }
 
 void Simulation::write_snapshot(const std::string& label) {

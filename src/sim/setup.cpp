@@ -41,6 +41,7 @@ void Simulation::create_modules(const ModuleCatalog& catalog) {
     if (auto* c = dynamic_cast<cooling::CoolingModule*>(m.get())) cooling_ = c;
     if (auto* sf = dynamic_cast<starform::StarFormationModule*>(m.get())) starform_ = sf;
     if (auto* ch = dynamic_cast<chemistry::ChemistryModule*>(m.get())) chemistry_ = ch;
+    if (auto* fb = dynamic_cast<feedback::FeedbackModule*>(m.get())) feedback_ = fb;
   }
   if (starform_ && gravity_on_ && !(eps_type_[4] > 0)) {
     const std::string c = std::to_string(params_.get_int("SofteningClassOfPartType4"));

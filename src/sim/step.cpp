@@ -31,10 +31,11 @@ bool Simulation::step() {
   close_active_steps();
   ++steps_;
   // 7. Stars from the gas whose steps closed, and the supernovae of new
-  // stars (SNII) and of stars whose SNIa delay has passed.
+  // stars (SNII) and of stars whose SNIa delay has passed: metals, energy,
+  // reservoirs and promotions (supernovae.cpp).
   form_stars();
-  enrich();
-  write_sfr_line();
+  supernovae();
+  write_step_logs();
   // 8. Output times are segment ends, where every particle is synchronised.
   if (ti_now_ == time::kSpan) end_segment();
   if (finished_) return false;
@@ -84,15 +85,23 @@ void Simulation::start_up() {
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
   for (const auto& m : modules_) info_log_.line("# " + m->summary());
   energy_log_ = LogFile(out_dir_ / "energy.txt", energy_header(), comm_.root());
-  {
+  // Per-step logs (sfr.txt, feedback.txt): the columns of every module that names the file.
+  for (const auto& m : modules_) {
+    const std::vector<LogColumn> cols = m->step_columns();
+    if (cols.empty()) continue;
+    auto it = std::find_if(step_logs_.begin(), step_logs_.end(), [&](const StepLog& l) { return l.file == m->step_log(); });
+    if (it == step_logs_.end()) it = step_logs_.insert(step_logs_.end(), StepLog{m->step_log(), {}, {}});
+    it->columns.insert(it->columns.end(), cols.begin(), cols.end());
+  }
+  for (StepLog& l : step_logs_) {
     std::string names = "# time", units = "# units: time=code_time";
-    for (const auto& m : modules_)
-      for (const LogColumn& c : m->sfr_columns()) {
-        names += " " + c.name;
-        units += " " + c.name + "=" + c.unit;
-      }
-    if (names != "# time")
-      sfr_log_ = LogFile(out_dir_ / "sfr.txt", names + "\n" + units + " (one line per step; rates and events of the step, totals since the start)", comm_.root());
+    for (const LogColumn& c : l.columns) {
+      names += " " + c.name;
+      units += " " + c.name + "=" + c.unit;
+    }
+    l.log = LogFile(out_dir_ / l.file,
+                    names + "\n" + units + " (one line per step; rates and events of the step, totals since the start)",
+                    comm_.root());
   }
   std::string header = "# step time";
   for (const auto& n : timers_.names()) header += " " + n;

@@ -170,7 +170,7 @@ void StarFormationModule::prepare_output(ParticleStore& store) {
   for (std::size_t i = 0; i < store.n_gas(); ++i) sfr[i] = specific_rate(i) * store.mass()[i] * k;
 }
 
-std::vector<LogColumn> StarFormationModule::sfr_columns() const {
+std::vector<LogColumn> StarFormationModule::step_columns() const {
   const double k = msun_per_yr(units_);
   return {
       {"sfr_internal", "mass/time", [this] { return step_dt_ > 0 ? formed_step_ / step_dt_ : 0.0; }},

@@ -60,13 +60,13 @@ class ChemistryModule final : public Module {
   std::vector<OutputField> output_fields() const override;
   double timestep_limit(const ParticleStore& store, std::size_t i) const override;
   std::vector<LogColumn> energy_columns() const override;
-  std::vector<LogColumn> sfr_columns() const override;
+  std::vector<LogColumn> step_columns() const override;
   void on_store_changed(ParticleStore& store) override;
 
   const Yields& yields() const { return yields_; }
   // Net mass produced per species on this rank so far (ejecta minus what the stars were made of).
   const Composition& produced() const { return produced_; }
-  // Code energy of one supernova (SupernovaEnergy, h folded in).
+  // Code energy of one supernova (EnergyPerSN, h folded in).
   double supernova_energy() const { return e_sn_; }
   // Neighbours that share a star's ejecta (DesNumNgb).
   int neighbours() const { return n_ngb_; }

@@ -87,9 +87,11 @@ class Module {
   }
   // energy.txt columns this module adds after the Simulation's own.
   virtual std::vector<LogColumn> energy_columns() const { return {}; }
-  // sfr.txt columns (one line per step, written when any module has some):
-  // this step's rates and events and the run's totals.
-  virtual std::vector<LogColumn> sfr_columns() const { return {}; }
+  // Columns of a per-step log (one line per step, written when any module
+  // has some): this step's rates and events and the run's totals. Modules
+  // naming the same file share it, in catalogue order.
+  virtual std::vector<LogColumn> step_columns() const { return {}; }
+  virtual std::string step_log() const { return "sfr.txt"; }
   // The particle store was resized or re-ordered: re-resolve column handles.
   virtual void on_store_changed(ParticleStore&) {}
   // Once, when the run ends: counters and warnings for the log.

@@ -52,6 +52,10 @@ class ParameterSet {
   bool get_bool(const std::string& name) const;
   const std::string& get_string(const std::string& name) const;  // String, Enum, Path
   bool was_set(const std::string& name) const;                     // given in the file
+  // "file:line: Name" where the key was given, "file: Name (default)" otherwise:
+  // the start of an error message about a value that is valid alone but not
+  // with the others.
+  std::string where(const std::string& name) const;
   // Sets an effective value decided at start-up (e.g. a derived default);
   // validated like a file value.
   void set(const std::string& name, const std::string& value);
@@ -69,6 +73,7 @@ class ParameterSet {
   std::string source_;
   std::map<std::string, std::string> text_;
   std::map<std::string, bool> set_in_file_;
+  std::map<std::string, int> line_;  // line of each key given in the file
 };
 
 // Builders for registry rows, so that each key is one readable line.

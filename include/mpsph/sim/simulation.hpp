@@ -20,6 +20,7 @@
 #include "mpsph/domain/replica.hpp"
 #include "mpsph/chemistry/module.hpp"
 #include "mpsph/cooling/module.hpp"
+#include "mpsph/feedback/module.hpp"
 #include "mpsph/starform/module.hpp"
 #include "mpsph/gravity/gravity.hpp"
 #include "mpsph/sim/modules.hpp"
@@ -46,12 +47,28 @@ struct Energies {
   // leaves or joins a density sum.
   double density_renewal = 0;
 
+  // Cumulative thermal energy put into the gas by supernova feedback (hot
+  // deposits, promotions, noise resets); 0 without feedback.
+  double injected = 0;
+
   Vec3 momentum{};
   Vec3 angular_momentum{};
   std::vector<double> module_columns;  // the modules' energy.txt columns, in their order
   double total() const { return kinetic + thermal + potential; }
   // What an isolated run conserves: total plus what was radiated away.
   double total_with_radiated() const { return total() + radiated; }
+  // ... and with feedback, minus what the supernovae put in.
+  double conserved() const { return total() + radiated - injected; }
+};
+
+// Gas neighbours of a point with kernel weights (supernovae.cpp; indices of
+// the store the force loops see).
+struct KernelSet {
+  std::vector<std::pair<std::size_t, double>> members;  // (gas index, weight); the weights sum to 1
+  double h = 0.0;
+};
+struct PhaseSets {
+  KernelSet cold, hot;
 };
 
 // Areas of timings.txt, in column order: the one place their names are
@@ -132,7 +149,20 @@ class Simulation final : private RunAccess {
   // stars_and_metals.cpp: the star-formation module's spawns applied to the
   // store; the chemistry module's events scattered onto gas neighbours.
   void form_stars();
-  void enrich();
+  // supernovae.cpp: the chemistry module's events (and, with feedback, the
+  // energy split, reservoirs, promotions) scattered onto gas neighbours.
+  void supernovae();
+  KernelSet nearest_gas(const Vec3& pos, std::size_t want) const;
+  PhaseSets phase_neighbours(const Vec3& pos, std::uint64_t exclude_id, double r_cap, bool want_hot) const;
+  // (local receivers appended to `receivers` if given)
+  void deposit_metals(const KernelSet& k, const chemistry::Event& e, double fraction,
+                      std::vector<std::size_t>* receivers = nullptr);
+  void promote_and_reset(std::span<const std::size_t> candidates);
+  void renew_density(std::span<const std::size_t> local);
+  void renew_density_keeping_energy(std::span<const std::size_t> local);
+  void wake_heated(std::size_t i);
+  // Local index of world (replica) index w if this rank owns it; w itself on one rank.
+  std::optional<std::size_t> owned(std::size_t w) const;
   void apply_timestep_limiter();
   void end_segment();
   void check_finite();
@@ -142,7 +172,7 @@ class Simulation final : private RunAccess {
   void write_progress_line();
   void write_timings_line();
   void write_domain_line();
-  void write_sfr_line();
+  void write_step_logs();  // sfr.txt, feedback.txt, ...
   std::string energy_header() const;
   std::string global_bin_summary() const;
   // Wall time of one area of the step for the scope of the returned object.
@@ -200,6 +230,8 @@ class Simulation final : private RunAccess {
   cooling::CoolingModule* cooling_ = nullptr;  // null: cooling off
   starform::StarFormationModule* starform_ = nullptr;
   chemistry::ChemistryModule* chemistry_ = nullptr;
+  feedback::FeedbackModule* feedback_ = nullptr;
+  std::vector<feedback::Handover> handovers_;  // reservoirs passed on by this step's star formation
   std::size_t born_first_ = 0;  // stars from here to the end of the store were born this step
   double radiated_ = 0.0;  // cumulative, this rank
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
@@ -255,7 +287,13 @@ class Simulation final : private RunAccess {
   double wall_start_ = 0.0;
   long progress_every_ = 1;
 
-  LogFile energy_log_, timings_log_, info_log_, sfr_log_;
+  LogFile energy_log_, timings_log_, info_log_;
+  struct StepLog {
+    std::string file;
+    LogFile log;
+    std::vector<LogColumn> columns;
+  };
+  std::vector<StepLog> step_logs_;
 };
 
 }  // namespace mpsph::sim

@@ -45,7 +45,7 @@ class StarFormationModule final : public Module {
   std::string summary() const override;
   void prepare_output(ParticleStore& store) override;
   void on_store_changed(ParticleStore& store) override;
-  std::vector<LogColumn> sfr_columns() const override;
+  std::vector<LogColumn> step_columns() const override;
 
   // c rho / tau_dyn per unit mass if gas particle i may form stars now, else 0.
   double specific_rate(std::size_t i) const;
