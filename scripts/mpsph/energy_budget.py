@@ -30,12 +30,13 @@ class Budget:
     run: str
     t_end: float
     e0: float
-    drift: float        # (total + radiated)(end) - (total + radiated)(0)
+    drift: float        # conserved(end) - conserved(0): total + radiated (- injected, with feedback)
     radiated: float
     unbalanced: float
     renewal: float
     dp_max: float       # code units
     dp_rel: float | None = None  # dp_max / sum m|v| of the last snapshot
+    injected: float = 0.0        # supernova energy put into the gas (energy.txt `injected`)
 
     @property
     def residual(self) -> float:
@@ -62,7 +63,9 @@ def budget(energy: dict[str, np.ndarray], run: str = "", momentum_scale: float |
     if e0 == 0:
         raise ValueError(f"{run}: E_0 = 0, no scale for the fractions")
     scale = abs(e0)
-    tr = energy["total+radiated"]
+    # Runs written since the feedback module have `injected` and the sum it leaves conserved.
+    tr = energy.get("total+radiated-injected", energy["total+radiated"])
+    injected = energy.get("injected")
     p = np.column_stack([energy["px"], energy["py"], energy["pz"]])
     dp = float(np.max(np.linalg.norm(p - p[0], axis=1)))
     return Budget(run=run, t_end=float(energy["time"][-1]), e0=float(e0),
@@ -70,7 +73,8 @@ def budget(energy: dict[str, np.ndarray], run: str = "", momentum_scale: float |
                   radiated=float(energy["radiated"][-1] - energy["radiated"][0]) / scale,
                   unbalanced=float(energy["decoupling_unbalanced"][-1] - energy["decoupling_unbalanced"][0]) / scale,
                   renewal=float(energy["density_renewal"][-1] - energy["density_renewal"][0]) / scale,
-                  dp_max=dp, dp_rel=dp / momentum_scale if momentum_scale else None)
+                  dp_max=dp, dp_rel=dp / momentum_scale if momentum_scale else None,
+                  injected=float(injected[-1] - injected[0]) / scale if injected is not None else 0.0)
 
 
 def momentum_scale(outdir) -> float | None:
@@ -89,13 +93,14 @@ def momentum_scale(outdir) -> float | None:
 
 
 def table(budgets: list[Budget]) -> str:
-    rows = ["| run | t_end | E_0 | d(total + radiated) | radiated | unbalanced (col 14) | renewal (col 15) "
-            "| residual | max abs(dp) | / sum m abs(v) |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    rows = ["| run | t_end | E_0 | d(total + radiated - injected) | radiated | injected | unbalanced (col 14) "
+            "| renewal (col 15) | residual | max abs(dp) | / sum m abs(v) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     pct = lambda x: f"{100 * x:+.2f} %"  # noqa: E731
     for b in budgets:
         rel = f"{b.dp_rel:.2e}" if b.dp_rel is not None else "-"
         rows.append(f"| {b.run} | {b.t_end:.4g} | {b.e0:.5g} | {pct(b.drift)} | {100 * b.radiated:.2f} % | "
+                    f"{100 * b.injected:.2f} % | "
                     f"{pct(b.unbalanced)} | {pct(b.renewal)} | {pct(b.residual)} | {b.dp_max:.3g} | {rel} |")
     return "\n".join(rows)
 

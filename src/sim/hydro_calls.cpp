@@ -24,4 +24,10 @@ sph::ForceReport hydro_forces(ParticleStore& store, const tree::Tree& tree, cons
   return sph::compute_forces(store, tree, p, active, dt_gas, sph::make_decoupling(store, dec, box_size));
 }
 
+sph::LimiterResult hydro_limiter(ParticleStore& store, const tree::Tree& tree, std::span<const std::size_t> active,
+                                 std::span<double> dt_gas, const sph::DecouplingParams& dec, double box_size) {
+  if (!dec.on) return sph::limit_timesteps(store, tree, active, dt_gas);
+  return sph::limit_timesteps(store, tree, active, dt_gas, 4.0, sph::make_decoupling(store, dec, box_size));
+}
+
 }  // namespace mpsph::sim

@@ -417,7 +417,7 @@ void Simulation::apply_timestep_limiter() {
   const auto& wbin = s.get<std::uint8_t>("TimeBin");
   dt_gas_.resize(s.n_gas());
   for (std::size_t i = 0; i < s.n_gas(); ++i) dt_gas_[i] = seg_.interval(0, time::bin_ticks(wbin[i]));
-  sph::LimiterResult lim = sph::limit_timesteps(s, gas_tree_, ws_active_gas(), dt_gas_);
+  sph::LimiterResult lim = hydro_limiter(s, gas_tree_, ws_active_gas(), dt_gas_, decoupling_, box_size_);
   for (std::size_t k = 0; k < active_gas_.size(); ++k) {
     const std::size_t i = active_gas_[k];
     const int b = time::bin_for_timestep(dt_gas_[ws_active_gas()[k]] * (1 + 1e-12), seg_);

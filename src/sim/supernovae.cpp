@@ -183,6 +183,15 @@ void Simulation::supernovae() {
       if (p.cold.members.empty()) sh.hot += std::exchange(sh.cold, 0.0);
       if (p.hot.members.empty()) lost = std::exchange(sh.hot, 0.0);
       if (root) feedback_->book_event(e.n_snii, e.n_snia, sh, lost);
+      // Mass first: the ejecta join the gas at its specific energy (as without
+      // feedback), and the supernova energy then adds exactly what is booked.
+      if (!feedback_->metals_by_phase() || (p.hot.members.empty() && p.cold.members.empty())) {
+        deposit_metals(nearest_gas(e.pos, std::size_t(feedback_->neighbours())), e, 1.0, &touched);
+      } else {
+        const double f_hot = p.cold.members.empty() ? 1.0 : p.hot.members.empty() ? 0.0 : feedback_->metal_fraction_hot();
+        deposit_metals(p.hot, e, f_hot, &touched);
+        deposit_metals(p.cold, e, 1.0 - f_hot, &touched);
+      }
       for (const auto& [j, w] : p.hot.members)
         if (const auto i = owned(j)) {
           add_thermal_energy(*i, sh.hot * w);
@@ -195,13 +204,6 @@ void Simulation::supernovae() {
           feedback_->add_to_reservoir(*i, sh.cold * w);
           touched.push_back(*i);
         }
-      if (!feedback_->metals_by_phase() || (p.hot.members.empty() && p.cold.members.empty())) {
-        deposit_metals(nearest_gas(e.pos, std::size_t(feedback_->neighbours())), e, 1.0, &touched);
-      } else {
-        const double f_hot = p.cold.members.empty() ? 1.0 : p.hot.members.empty() ? 0.0 : feedback_->metal_fraction_hot();
-        deposit_metals(p.hot, e, f_hot, &touched);
-        deposit_metals(p.cold, e, 1.0 - f_hot, &touched);
-      }
     }
     for (const feedback::Handover& h : handovers) {
       const KernelSet cold = phase_neighbours(h.pos, h.gas_id, r_cap, false).cold;

@@ -12,6 +12,7 @@
 #include "mpsph/sph/density.hpp"
 #include "mpsph/sph/forces.hpp"
 #include "mpsph/sph/params.hpp"
+#include "mpsph/sph/timestep.hpp"
 #include "mpsph/tree/tree.hpp"
 
 namespace mpsph::sim {
@@ -26,5 +27,9 @@ sph::DensityReport hydro_density(ParticleStore& store, const tree::Tree& tree, c
 sph::ForceReport hydro_forces(ParticleStore& store, const tree::Tree& tree, const sph::Params& p,
                               std::span<const std::size_t> active, std::span<const double> dt_gas,
                               const sph::DecouplingParams& dec, double box_size);
+
+// Saitoh & Makino limiter over the pairs that exchange forces.
+sph::LimiterResult hydro_limiter(ParticleStore& store, const tree::Tree& tree, std::span<const std::size_t> active,
+                                 std::span<double> dt_gas, const sph::DecouplingParams& dec, double box_size);
 
 }  // namespace mpsph::sim

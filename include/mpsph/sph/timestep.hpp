@@ -29,7 +29,8 @@ void courant_timesteps(const ParticleStore& store, const Params& p, std::span<co
 
 struct LimiterResult {
   // Per entry of `active`: smallest step among its hydro neighbours (pairs
-  // r < max(H_i, H_j), decoupled pairs included), +inf if it has none.
+  // r < max(H_i, H_j) that exchange forces: decoupled pairs are not
+  // neighbours here), +inf if it has none.
   std::vector<double> min_neighbour_dt;
   // Gas indices (sorted, unique) of inactive neighbours whose step exceeds
   // factor x the (limited) step of an active neighbour: wake them.
@@ -46,9 +47,13 @@ struct LimiterResult {
 // as they were on entry (so the result does not depend on the order of
 // `active`). Steps on the power-of-two grid stay on the grid for factor = 4
 // (two bins). Then the wake list is built against the capped steps.
-template <NeighbourFinder Finder>
+// With decoupling, pairs that either partner ignores exchange no force, so
+// no signal: they neither limit nor wake each other (a hot particle whose
+// kernel spans the galaxy because it ignores the cold gas would otherwise
+// hold every particle in it to 4x its step).
+template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
 LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::span<const std::size_t> active,
-                              std::span<double> dt_gas, double factor = 4.0) {
+                              std::span<double> dt_gas, double factor = 4.0, const Excl& excluded = {}) {
   const GasState g = bind_gas(store);
   if (dt_gas.size() != g.n) throw Error("SPH limiter: step-length array does not match the gas count");
   const std::vector<double> dt_in(dt_gas.begin(), dt_gas.end());
@@ -68,7 +73,9 @@ LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::s
     double dt_min = std::numeric_limits<double>::infinity();
     auto in_pair = [&](std::size_t j, double r2) {
       const double hmax = std::max(hi, g.hsml[j]);
-      return j < g.n && j != i && r2 < hmax * hmax;
+      if (!(j < g.n && j != i && r2 < hmax * hmax)) return false;
+      if constexpr (Excl::enabled) return !excluded(i, j) && !excluded(j, i);
+      return true;
     };
     double max_inactive = 0.0;
     near.for_each_pair_candidate(g.pos[i], hi, [&](auto jj, const Vec3&, double r2) {

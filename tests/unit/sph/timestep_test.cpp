@@ -6,6 +6,7 @@
 #include <set>
 
 #include "brute_force_finder.hpp"
+#include "mpsph/sph/decoupling.hpp"
 #include "mpsph/sph/sph.hpp"
 #include "pipeline.hpp"
 #include "scenes.hpp"
@@ -104,4 +105,35 @@ TEST(SphTimestep, InactiveNeighboursWithLongStepsAreWoken) {
   EXPECT_TRUE(std::is_sorted(res.wake.begin(), res.wake.end()));
   EXPECT_EQ(res.min_neighbour_dt[0], 4.0 / 16.0);
   EXPECT_EQ(dt[hot], 1.0 / 16.0);  // 1/16 <= 4 * 1/4: not capped
+}
+
+// A pair that decoupling excludes exchanges no force: the super-hot
+// particle's short step neither caps nor wakes its cold neighbours, while
+// the coupled neighbours of the same configuration are capped.
+TEST(SphTimestep, DecoupledNeighboursAreNeitherLimitedNorWoken) {
+  ParticleStore s;
+  sph::testing::fill_lattice(s, 8, 1.0, 1.0);
+  Params p;
+  sph::testing::run_all_active(s, p, 1.0, 1.0);
+  const std::size_t hot = 100;
+  auto& a = s.get<double>(field::entropy);
+  a[hot] *= 1e4;  // > alpha = 50 times every neighbour's entropy; all at rest: no shock
+  const GasState g = bind_gas(s);
+  const EntropyDecoupling dec(g, 50.0);
+  BruteForceFinder f(s.pos(), s.n_gas(), s.get<double>(field::hsml), 1.0);
+  std::vector<double> dt(g.n, 1.0);
+  dt[hot] = 1.0 / 64.0;
+  const auto active = all_gas(s);
+  const auto res = limit_timesteps(s, f, active, std::span<double>(dt), 4.0, dec);
+  for (std::size_t i = 0; i < g.n; ++i) EXPECT_EQ(dt[i], i == hot ? 1.0 / 64.0 : 1.0) << i;
+  EXPECT_EQ(res.n_limited, 0u);
+  // inactive cold neighbours with long steps: not woken either
+  const std::vector<std::size_t> only_hot{hot};
+  std::vector<double> dt2(g.n, 1.0);
+  dt2[hot] = 1.0 / 64.0;
+  EXPECT_TRUE(limit_timesteps(s, f, only_hot, std::span<double>(dt2), 4.0, dec).wake.empty());
+  // the same step without decoupling caps its neighbours
+  std::vector<double> dt3(g.n, 1.0);
+  dt3[hot] = 1.0 / 64.0;
+  EXPECT_GT(limit_timesteps(s, f, active, std::span<double>(dt3)).n_limited, 20u);
 }
