@@ -201,8 +201,8 @@ std::vector<LogColumn> FeedbackModule::step_columns() const {
   const double erg = units_.energy_cgs() / units_.hubble;
   auto col = [](const char* name, const char* unit, auto f) { return LogColumn{name, unit, f}; };
   return {
-      col("snii_events", "count", [this] { return n_snii_; }),
-      col("snia_events", "count", [this] { return n_snia_; }),
+      col("n_snii", "count", [this] { return n_snii_; }),
+      col("n_snia", "count", [this] { return n_snia_; }),
       col("E_snii", "energy", [this] { return e_snii_; }),
       col("E_snia", "energy", [this] { return e_snia_; }),
       col("E_radiated", "energy", [this] { return radiated_; }),

@@ -34,7 +34,7 @@ make_ic() {  # make_ic SCENE FILE
     sedov) "$mpsph_ic" sedov --n-per-side 12 --lattice jittered --output "$2" > /dev/null ;;
     plummer) "$mpsph_ic" plummer --n 2000 --unit-mass 4.62481714628297e38 --output "$2" > /dev/null ;;
     collapse) "$mpsph_ic" collapse --ngas 1000 --output "$2" > /dev/null ;;
-    multiphase) "$mpsph_ic" collapse --ngas 1000 --output "$2" > /dev/null ;;
+    multiphase | feedback) "$mpsph_ic" collapse --ngas 1000 --output "$2" > /dev/null ;;
     # 10^3 gas at 10 rho* (h = 0.7) and 10^4 K: stars form from the first steps
     starbox) "$mpsph_ic" lattice --n-per-side 10 --box 10 --density 2.1101775e-3 --pressure 0.29613 \
                --output "$2" > /dev/null ;;
@@ -51,6 +51,11 @@ lines_of() {
     multiphase) printf '%s\n' "TimeMax 0.3" "MaxSizeTimestep 0.01" "SofteningComovingClass0 0.75" \
                   "SofteningComovingClass1 1.5" "DesNumNgb 32" "MaxNumNgbDeviation 2" "HubbleParam 0.7" \
                   "DecouplingOn 1" "CoolingOn 1" ;;
+    # the multiphase collapse with stars, enrichment and energy feedback: by t = 0.35 it has
+    # SNII and SNIa, reservoirs, promotions, noise resets and reservoirs passed on at star formation
+    feedback) printf '%s\n' "TimeMax 0.35" "MaxSizeTimestep 0.01" "SofteningComovingClass0 0.75" \
+                "SofteningComovingClass1 1.5" "SofteningComovingClass4 1.13" "DesNumNgb 32" "MaxNumNgbDeviation 2" \
+                "HubbleParam 0.7" "DecouplingOn 1" "CoolingOn 1" "StarFormationOn 1" "ChemistryOn 1" "FeedbackOn 1" ;;
     starbox) printf '%s\n' "TimeMax 0.08" "GravityOn 0" "BoxSize 10" "HubbleParam 0.7" "SofteningComovingClass0 0.01" \
                "MaxSizeTimestep 0.002" "StarFormationOn 1" "StarFormationConvergentFlow 0" "ChemistryOn 1" \
                "ChemistrySNIaDelayMin 0.05" "ChemistrySNIaDelayMax 0.06" ;;
@@ -86,6 +91,21 @@ case $case_name in
   # star formation and enrichment: spawning, IDs and the scatter of ejecta onto
   # gas of other ranks (masses and IDs compared exactly)
   starform_enrichment_ranks_agree) ranks_agree starbox ;;
+  # energy feedback: phase searches, deposits and promotions of gas on other ranks
+  feedback_ranks_agree)
+    ranks_agree feedback
+    for np in 2 4; do
+      # the ledger's last line: counts exactly, energies to 1e-9 relative
+      paste -d' ' <(tail -n 1 out1/feedback.txt) <(tail -n 1 "out$np/feedback.txt") | awk -v np="$np" '{
+        n = NF / 2
+        for (k = 1; k <= n; ++k) {
+          a = $k; b = $(k + n); d = a - b; if (d < 0) d = -d; s = (a < 0 ? -a : a) + 1e-300
+          if (d > 1e-9 * s) { printf "feedback.txt column %d: %s on 1 rank, %s on %s\n", k, a, b, np; bad = 1 }
+        }
+        exit bad }'
+    done
+    awk 'NR > 1 && !/^#/ { p = $16 } END { if (!(p > 0)) { print "no promotions: the scene does not test them"; exit 1 } }' out1/feedback.txt
+    ;;
 
   same_ranks_bit_identical)
     make_ic collapse ic.hdf5

@@ -2,8 +2,15 @@
 // SPH density and smoothing-length iteration (physics.md §2.2).
 //
 // For each listed gas particle, H is iterated until the mass in the kernel
-// matches DesNumNgb mean masses: N_i = (4pi/3) H^3 rho_i / m_bar within
-// DesNumNgb +- MaxNumNgbDeviation. Each pass is one neighbour sweep. A bracket
+// matches DesNumNgb reference masses: N_i = (4pi/3) H^3 rho_i / m_ref,i within
+// DesNumNgb +- MaxNumNgbDeviation, m_ref,i = max(m_bar, m_i). For a particle
+// no heavier than the mean that is the mass form of physics.md §2.2. A
+// heavier one (mass return piles ejecta onto the few hot particles near a
+// starburst: 3 m_bar measured in F12-0.5) would meet N m_bar with its own
+// self term, (4pi/3) H^3 m_i W(0, H) = (32/3) m_i, and end with no
+// neighbour; with m_i as its reference it keeps about DesNumNgb m_i/m_bar.
+// The constraint stays H_i^3 rho_i = constant between mass changes, which
+// is all the grad-h equations of motion need to conserve energy. Each pass is one neighbour sweep. A bracket
 // [L, R] is kept from the passes that fell short / overshot; Newton steps on
 // N(H) are used while they stay inside it (or, unbracketed, while N is within
 // half of the target), otherwise H grows/shrinks by 1.26 (unbracketed) or the
@@ -149,7 +156,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
   // creeps up on the target from one side without ever closing a bracket.
   const double dev = std::max(p.max_num_ngb_deviation, 1e-9 * n0);
   const double n_lo = n0 - dev, n_hi = n0 + dev;
-  const double vol_fac = 4.0 * std::numbers::pi / 3.0 / m_bar;
+  const double vol_fac = 4.0 * std::numbers::pi / 3.0;
   double guess = 0.0;
 
   for (const std::size_t i : active)
@@ -164,6 +171,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
     }
     h = std::max(h, p.min_hsml);
     const double h_start = h;
+    const double m_ref = std::max(m_bar, g.mass[i]);
     double left = 0.0, right = 0.0;
     bool bisected = false;
     int pass = 0;
@@ -171,7 +179,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
     for (;;) {
       ++pass;
       s = detail::density_sums(g, near, i, h, excl);
-      const double n_eff = vol_fac * h * h * h * s.rho;
+      const double n_eff = vol_fac * h * h * h * s.rho / m_ref;
       if (n_eff >= n_lo && n_eff <= n_hi) break;
       if (p.min_hsml > 0.0 && h <= p.min_hsml && n_eff > n_hi) {
         ++rep.n_at_floor;

@@ -1,6 +1,7 @@
 // SPH density and smoothing-length iteration (physics.md §2.2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -13,8 +14,9 @@ using namespace mpsph::sph;
 using sph::testing::BruteForceFinder;
 
 namespace {
+// The count the H iteration targets: kernel mass over the reference mass max(m_bar, m_i).
 double neighbour_number(const GasState& g, std::size_t i, double m_bar) {
-  return 4.0 * std::numbers::pi / 3.0 * std::pow(g.hsml[i], 3) * g.rho[i] / m_bar;
+  return 4.0 * std::numbers::pi / 3.0 * std::pow(g.hsml[i], 3) * g.rho[i] / std::max(m_bar, g.mass[i]);
 }
 }  // namespace
 
@@ -206,4 +208,27 @@ TEST(SphDensity, SteepNeighbourCountUsesBisectionAndConverges) {
   EXPECT_LT(rep.max_passes, 40);
   std::printf("shell: H = %.6f (exact %.6f), passes %d, bisected %zu, collapsed %zu\n", g.hsml[0], h_exact,
               rep.max_passes, rep.n_bisected, rep.n_bracket_collapsed);
+}
+
+// A gas particle grown to 3 times the mean mass (mass return onto a few hot
+// particles does this near a starburst): against DesNumNgb mean masses its
+// own self term, (4pi/3) H^3 m W(0, H) = (32/3) m / m_bar = 32, met the
+// target at any H and the iteration ended with no neighbour (an F12-0.5 run
+// stopped so). Against its own mass it keeps ~DesNumNgb m/m_bar of them.
+TEST(SphDensity, HeavyParticleKeepsItsNeighbours) {
+  ParticleStore s;
+  sph::testing::fill_lattice(s, 10, 1.0, 1.0);
+  Params p;
+  p.mean_gas_mass = mean_gas_mass(s);
+  const std::size_t heavy = 444;
+  s.mass()[heavy] *= 3.0;
+  BruteForceFinder f(s.pos(), s.n_gas(), s.add<double>(field::hsml, Family::Gas), 1.0);
+  compute_density(s, f, p, all_gas(s));
+  const GasState g = bind_gas(s);
+  std::size_t ngb = 0;
+  f.for_each_in_sphere(g.pos[heavy], g.hsml[heavy], [&](std::size_t j, const Vec3&, double) { ngb += j != heavy; });
+  EXPECT_NEAR(neighbour_number(g, heavy, p.mean_gas_mass), p.des_num_ngb, p.max_num_ngb_deviation + 0.1);
+  std::printf("heavy particle: %zu neighbours, H %.4f (lattice neighbour's %.4f)\n", ngb, g.hsml[heavy],
+              g.hsml[heavy + 1]);
+  EXPECT_GT(ngb, 40u);
 }
