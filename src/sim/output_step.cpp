@@ -194,7 +194,22 @@ void Simulation::write_progress_line() {
   char buf[256];
   std::snprintf(buf, sizeof buf, "step %" PRIu64 "  t = %.6g / %.6g  active %" PRIu64 "  dt = %.3g  wall %.1f s  ETA %.0f s  ",
                 steps_, time(), t1, comm_.sum(std::uint64_t(active_.size())), dt_min, wall, eta);
-  log::info(buf + global_bin_summary());
+  std::string line = buf + global_bin_summary();
+  // Where a run crawls, say who holds it back (one rank: the particle is here).
+  const SmallestStep& sm = smallest_step_;
+  if (!distributed_ && std::isfinite(sm.dt) && sm.dt < 1e-3 * dt_max_) {
+    char more[256];
+    std::snprintf(more, sizeof more, "  smallest step %.3g: ID %llu (%s", sm.dt, static_cast<unsigned long long>(sm.id),
+                  sm.why);
+    line += more;
+    if (sm.gas) {
+      std::snprintf(more, sizeof more, ": h %.3g, c %.3g, v_sig %.3g, rho %.3g", sm.h, sm.c, sm.vsig, sm.rho);
+      line += more;
+    }
+    std::snprintf(more, sizeof more, ", |a| %.3g)", sm.acc);
+    line += more;
+  }
+  log::info(line);
 }
 
 void Simulation::write_timings_line() {

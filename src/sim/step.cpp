@@ -385,12 +385,29 @@ void Simulation::new_timesteps() {
     sph::courant_timesteps(store_, sph_, active_gas_, courant);
   }
   std::size_t kg = 0;
+  smallest_step_ = {};
   for (std::size_t i : active_) {
     double dt = dt_max_;
+    const char* why = "MaxSizeTimestep";
+    auto take = [&](double d, const char* w) {
+      if (d < dt) {
+        dt = d;
+        why = w;
+      }
+    };
     const double a = std::sqrt(acc[i][0] * acc[i][0] + acc[i][1] * acc[i][1] + acc[i][2] * acc[i][2]);
-    if (gravity_on_) dt = time::dt_gravity(eta_, eps_[i], a, dt_max_);
-    if (gas_active && i < store_.n_gas()) dt = std::min(dt, courant[kg++]);
-    for (const auto& m : modules_) dt = std::min(dt, m->timestep_limit(store_, i));
+    if (gravity_on_) take(time::dt_gravity(eta_, eps_[i], a, dt_max_), "gravity");
+    if (gas_active && i < store_.n_gas()) take(courant[kg++], "Courant");
+    for (const auto& m : modules_) take(m->timestep_limit(store_, i), "module");
+    if (dt < smallest_step_.dt) {
+      smallest_step_ = {dt, store_.id()[i], why, a, hydro_on_ && i < store_.n_gas()};
+      if (smallest_step_.gas) {
+        smallest_step_.h = (*col_.hsml)[i];
+        smallest_step_.c = store_.get<double>(sph::field::sound_speed)[i];
+        smallest_step_.vsig = store_.get<double>(sph::field::max_vsig)[i];
+        smallest_step_.rho = (*col_.density)[i];
+      }
+    }
     if (dt < dt_min_ || time::bin_for_timestep(dt, seg_) < 0) {
       fail("particle ID " + std::to_string(store_.id()[i]) + " (type " + std::to_string(store_.type()[i]) +
            ") needs a timestep of " + std::to_string(dt) + " at t = " + std::to_string(time()) +

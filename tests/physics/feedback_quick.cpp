@@ -193,7 +193,7 @@ SlabRun run_slab(const std::string& name, double eps_c, bool decoupling = true) 
                 "GravityOn 0\nBoxSize 10\nHubbleParam 0.7\nSofteningComovingClass0 0.01\nDesNumNgb 32\n"
                 "MaxNumNgbDeviation 2\nDecouplingOn %d\nStarFormationOn 1\nStarFormationConvergentFlow 0\n"
                 "ChemistryOn 1\nFeedbackOn 1\nFeedbackEpsilonC %g\nFeedbackEpsilonR 0\n"
-                "TimeMax 0.04\nOutputListOn 0\nTimeOfFirstSnapshot 0.005\nTimeBetSnapshot 0.035\n"
+                "TimeMax 0.04\nOutputListOn 0\nTimeOfFirstSnapshot 0.002\nTimeBetSnapshot 0.002\n"
                 "TimeBetStatistics 0.005\nMaxSizeTimestep 0.002\n",
                 decoupling ? 1 : 0, eps_c);
   const auto res = scene::run_scene(name, ics, keys, info);
@@ -208,7 +208,7 @@ SlabRun run_slab(const std::string& name, double eps_c, bool decoupling = true) 
 }
 
 TEST(Feedback, TwoPhaseSlabFillsReservoirsAndPromotesParticlesThatLeaveHot) {
-  const SlabRun r = run_slab("feedback_slab", 0.5);
+  const SlabRun r = run_slab("feedback_slab", 0.9);
   const auto& fb = r.fb;
   auto last = [&](const char* c) { return fb.at(c).back(); };
   const double e_sn = last("E_snii") + last("E_snia");
@@ -227,43 +227,76 @@ TEST(Feedback, TwoPhaseSlabFillsReservoirsAndPromotesParticlesThatLeaveHot) {
                 1e-10 * e_sn)
         << "line " << k;
   }
-  EXPECT_NEAR(last("E_hot"), 0.5 * e_sn, 1e-9 * e_sn);  // eps_h = 0.5, every event found hot neighbours
+  EXPECT_NEAR(last("E_hot"), 0.1 * e_sn, 1e-9 * e_sn);  // eps_h = 0.1, every event found hot neighbours
   EXPECT_GT(last("E_to_reservoirs"), 0.0);
   EXPECT_GT(last("promotions"), 10.0);
   EXPECT_GT(last("E_promoted"), 0.0);
   EXPECT_LT(last("E_noise"), 0.05 * e_sn);
-  // Promoted particles are hot in every snapshot. Right after promotion
-  // (t = 0.005) they move toward the midplane: decoupled from the cold slab,
-  // they feel only the hot gas, and the nearer hot layer pushes them inward
-  // (measured: 2 of 12 moving away); they cross the slab and leave it. At
-  // the end (t = 0.04) 10 of the 12 move away from the midplane and 9 are
-  // outside the slab (measured): asserted >= 3/4 and >= 1/2.
+  // Promoted particles, followed by ID through the snapshots (every 0.002):
+  // every one is hot in every snapshot after its promotion, and leaves the
+  // slab moving away from it. Right after promotion they move toward the
+  // midplane: decoupled from the cold slab they feel only the hot gas, and
+  // the nearer hot layer pushes them inward (measured: 10 of 12 at
+  // t = 0.004); they cross the slab and leave it on the far side. At the
+  // end, in the periodic box of 10, particles at 200-600 km/s have crossed
+  // it more than once, so "moving away" is judged when each first leaves
+  // the slab (|x - 5| > 0.5 + the slab's spacing, so that a particle on the
+  // surface does not count), within 0.02 of its promotion, before the
+  // fastest (600 km/s) can have come back through the periodic boundary.
+  // Measured (eps_c = 0.9): 164 promoted before t = 0.02, 131 (80 %) left
+  // the slab within 0.02, 129 of them (98 %) moving away; with
+  // MaxSizeTimestep 0.001 instead of 0.002, 298 / 244 (82 %) / 240 (98 %).
+  // The rest stay in the slab's volume, which by then is itself mostly
+  // stars and heated gas. Bounds: 70 % and 95 %. (At eps_c = 0.5 the hot
+  // environment is heated as fast as the reservoirs fill, and only 3-17
+  // particles were promoted, depending on the output times.)
   const double u_2tstar = kUnits.gas_u(8e4);
-  for (const char* snap : {"snapshot_000.hdf5", "snapshot_001.hdf5"}) {
+  struct Track {
+    double t_prom = -1;
+    bool left = false, moving_away = false, always_hot = true;
+  };
+  std::map<std::uint64_t, Track> tracks;
+  int snaps = 0;
+  for (int k = 0;; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "snapshot_%03d.hdf5", k);
+    if (!std::filesystem::exists(r.out / name)) break;
+    ++snaps;
     ParticleStore s;
-    io::read_snapshot(r.out / snap, s);
-    // (module fields are read from the file; the order is the store's)
-    const std::vector<double> count = scene::read_gas_column(r.out / snap, "PromotionCount");
+    const io::SnapshotInfo info = io::read_snapshot(r.out / name, s);
+    const std::vector<double> count = scene::read_gas_column(r.out / name, "PromotionCount");
+    const std::vector<double> t_prom = scene::read_gas_column(r.out / name, "LastPromotionTime");
     const auto& a = s.get<double>(sph::field::entropy);
     const auto& rho = s.get<double>(sph::field::density);
-    int promoted = 0, hot = 0, leaving = 0, outside = 0;
     for (std::size_t i = 0; i < s.n_gas(); ++i) {
       if (count[i] == 0) continue;
-      ++promoted;
-      if (sph::u_from_entropy(a[i], rho[i], constants::gamma) >= u_2tstar) ++hot;
-      if ((s.pos()[i][0] - 5.0) * s.vel()[i][0] > 0) ++leaving;
-      if (std::abs(s.pos()[i][0] - 5.0) > 0.5) ++outside;
-    }
-    std::printf("slab %s: %d particles promoted at least once, %d of them hot, %d moving away from the midplane, "
-                "%d outside the slab\n",
-                snap, promoted, hot, leaving, outside);
-    ASSERT_GT(promoted, 0);
-    EXPECT_EQ(hot, promoted);
-    if (std::string(snap) == "snapshot_001.hdf5") {
-      EXPECT_GE(leaving, 0.75 * promoted);
-      EXPECT_GE(outside, 0.5 * promoted);
+      Track& tr = tracks[s.id()[i]];
+      if (tr.t_prom < 0) tr.t_prom = t_prom[i];
+      if (sph::u_from_entropy(a[i], rho[i], constants::gamma) < u_2tstar) tr.always_hot = false;
+      const double d = s.pos()[i][0] - 5.0;
+      if (!tr.left && std::abs(d) > 0.5 + 1.0 / 3.0 && info.time <= tr.t_prom + 0.02) {
+        tr.left = true;
+        tr.moving_away = d * s.vel()[i][0] > 0;
+      }
     }
   }
+  ASSERT_EQ(snaps, 20);
+  int promoted = 0, judged = 0, left = 0, away = 0, hot = 0;
+  for (const auto& [id, tr] : tracks) {
+    ++promoted;
+    hot += tr.always_hot;
+    if (tr.t_prom > 0.04 - 0.02) continue;  // too late to be judged
+    ++judged;
+    left += tr.left;
+    away += tr.moving_away;
+  }
+  std::printf("slab: %d particles promoted, %d always hot after promotion; of the %d promoted before t = 0.02, "
+              "%d left the slab within 0.02, %d of them moving away\n",
+              promoted, hot, judged, left, away);
+  ASSERT_GT(judged, 50);
+  EXPECT_EQ(hot, promoted);
+  EXPECT_GE(left, 0.7 * judged);
+  EXPECT_GE(away, 0.95 * left);
   // (with decoupling the sum E_total - injected is not conserved: reported in docs/validation.md)
   const auto& cons = r.energy.at("total+radiated-injected");
   const double inj = r.energy.at("injected").back();
@@ -293,7 +326,7 @@ TEST(Feedback, WithoutColdShareNoReservoirEverFills) {
   for (double e : r.fb.at("E_to_reservoirs")) ASSERT_EQ(e, 0.0);
   for (double e : r.fb.at("E_reservoir_total")) ASSERT_EQ(e, 0.0);
   EXPECT_EQ(r.fb.at("promotions").back(), 0.0);
-  for (const char* snap : {"snapshot_000.hdf5", "snapshot_001.hdf5"})
+  for (const char* snap : {"snapshot_000.hdf5", "snapshot_009.hdf5", "snapshot_019.hdf5"})
     for (double e : scene::read_gas_column(r.out / snap, "HotPhaseReservoirEnergy")) ASSERT_EQ(e, 0.0);
 }
 

@@ -145,6 +145,16 @@ class Simulation final : private RunAccess {
   void collect_forces();
   void kick_half(bool opening);
   void new_timesteps();
+  // The active particle with the smallest new step (before the limiter), for the progress line.
+  struct SmallestStep {
+    double dt = std::numeric_limits<double>::infinity();
+    std::uint64_t id = 0;
+    const char* why = "";
+    double acc = 0;
+    bool gas = false;
+    double h = 0, c = 0, vsig = 0, rho = 0;
+  };
+  SmallestStep smallest_step_;
   void cool_gas();  // the cooling module, if on, over every closed step
   // stars_and_metals.cpp: the star-formation module's spawns applied to the
   // store; the chemistry module's events scattered onto gas neighbours.
