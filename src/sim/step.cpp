@@ -289,7 +289,14 @@ void Simulation::compute_density() {
   ParticleStore& s = ws();
   const bool running = started_ && steps_ + ti_now_ > 0;
   const double e_predicted = running ? active_gas_thermal_energy() : 0.0;
-  hydro_density(s, gas_tree_, sph_, ws_active_gas(), decoupling_, box_size_);
+  std::vector<double> u_predicted;
+  if (running && decoupling_.on) {
+    const auto& a = s.get<double>(sph::field::entropy);
+    const auto& rho = s.get<double>(sph::field::density);
+    for (std::size_t i : ws_active_gas()) u_predicted.push_back(sph::u_from_entropy(a[i], rho[i], sph_.gamma));
+  }
+  const sph::DensityReport rep = hydro_density(s, gas_tree_, sph_, ws_active_gas(), decoupling_, box_size_);
+  note_density_modes(rep, ws_active_gas(), u_predicted);
   // At start-up the entropy is only known after the density (start_up).
   if (running) {
     sph::update_thermodynamics(s, sph_, ws_active_gas());
@@ -298,6 +305,34 @@ void Simulation::compute_density() {
   share_active_gas();
   // Active particles' new h must be visible to every later pair search.
   gas_tree_.update_hmax(s.get<double>(sph::field::hsml));
+}
+
+// The decoupled density of a hot particle among cold gas and the fallback
+// that counts everyone (sph::kDecoupledGrowthLimit) can differ by 10^5 and
+// more; at fixed A its u would follow by that ratio^(2/3) with no work done
+// (F12-0.5 at 8f957fa: one switch raised the gas's thermal energy from
+// 7e3 to 1.5e7 code units). The switch is a change of definition, not of
+// the gas, so the particle keeps its thermal energy across it.
+void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
+                                    std::span<const double> u_before) {
+  if (!decoupling_.on) return;
+  ParticleStore& s = ws();
+  auto& mode = s.get<std::uint8_t>(kDensityFallback);
+  std::vector<std::uint8_t> now(s.n_gas(), 0);
+  for (std::size_t i : rep.fallback) now[i] = 1;
+  auto& a = s.get<double>(sph::field::entropy);
+  auto& a_mid = s.get<double>(sph::field::entropy_mid);
+  const auto& rho = s.get<double>(sph::field::density);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const std::size_t i = w[k];
+    if (now[i] != mode[i] && !u_before.empty()) {
+      const double a_new = sph::entropy_from_u(u_before[k], rho[i], sph_.gamma);
+      a_mid[i] += a_new - a[i];
+      a[i] = a_new;
+      ++density_mode_switches_;
+    }
+    mode[i] = now[i];
+  }
 }
 
 double Simulation::active_gas_thermal_energy() {

@@ -301,7 +301,7 @@ void Simulation::promote_and_reset(std::span<const std::size_t> candidates) {
     if (p.promote) todo.push_back({i, p.a_new});
   }
   std::vector<std::size_t> promoted, noisy;
-  std::vector<double> u_before;
+  std::vector<double> u_before, u_promoted;
   for (const Decision& d : todo) {
     const std::size_t i = d.i;
     const double m = store_.mass()[i], r = (*col_.density)[i], a_i = (*col_.entropy)[i];
@@ -312,13 +312,18 @@ void Simulation::promote_and_reset(std::span<const std::size_t> candidates) {
       noisy.push_back(i);
     } else {
       u_before.push_back(m * sph::u_from_entropy(a_i, r, gamma));
+      u_promoted.push_back(u_before.back() / m + feedback_->reservoir(i) / m);
       add_thermal_energy(i, m * (sph::u_from_entropy(d.a_new, r, gamma) - sph::u_from_entropy(a_i, r, gamma)));
       feedback_->release_promoted(i, time());
       promoted.push_back(i);
     }
   }
   renew_density_keeping_energy(noisy);
-  renew_density(promoted);
+  // The promoted particle enters its renewal with A_new of eq. 6 (so that it
+  // decouples from the cold gas) and leaves it holding U + E_res: at the
+  // renewed density rho_new, A = A_new (rho_hot / rho_new)^(gamma-1), which
+  // is A_new when the particle finds the hot environment's density.
+  renew_density_keeping_energy(promoted, u_promoted);
   for (std::size_t k = 0; k < promoted.size(); ++k) {
     const std::size_t i = promoted[k];
     feedback_->book_promotion_heating(store_.mass()[i] * sph::u_from_entropy((*col_.entropy)[i], (*col_.density)[i], gamma) -
@@ -341,12 +346,15 @@ void Simulation::wake_heated(std::size_t i) {
 // at the renewed density, and the renewal repeated while the density still
 // moves (the rescaled entropy may change the decoupling again), so that the
 // gas gains exactly the energy booked as injected.
-void Simulation::renew_density_keeping_energy(std::span<const std::size_t> local) {
+void Simulation::renew_density_keeping_energy(std::span<const std::size_t> local, std::vector<double> target) {
   if (!comm_.any(!local.empty())) return;
   const double gamma = sph_.gamma;
-  std::vector<double> target(local.size()), rho_old(local.size());
-  for (std::size_t k = 0; k < local.size(); ++k)
-    target[k] = sph::u_from_entropy((*col_.entropy)[local[k]], (*col_.density)[local[k]], gamma);
+  std::vector<double> rho_old(local.size());
+  if (target.empty()) {
+    target.resize(local.size());
+    for (std::size_t k = 0; k < local.size(); ++k)
+      target[k] = sph::u_from_entropy((*col_.entropy)[local[k]], (*col_.density)[local[k]], gamma);
+  }
   constexpr int kRenewals = 4;
   for (int pass = 0; pass < kRenewals; ++pass) {
     for (std::size_t k = 0; k < local.size(); ++k) rho_old[k] = (*col_.density)[local[k]];
@@ -383,7 +391,8 @@ void Simulation::renew_density(std::span<const std::size_t> local) {
     replica_.share(store_, list, w, world_, comm_);
   }
   ParticleStore& s = ws();
-  hydro_density(s, gas_tree_, sph_, w, decoupling_, box_size_);
+  // (the callers decide what the particles' energies do across the renewal)
+  note_density_modes(hydro_density(s, gas_tree_, sph_, w, decoupling_, box_size_), w, {});
   sph::update_thermodynamics(s, sph_, w);
   if (distributed_) {
     const auto t = timed(Area::communication);

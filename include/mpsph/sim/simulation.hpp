@@ -24,6 +24,7 @@
 #include "mpsph/starform/module.hpp"
 #include "mpsph/gravity/gravity.hpp"
 #include "mpsph/sim/modules.hpp"
+#include "mpsph/sph/density.hpp"
 #include "mpsph/sim/outputs.hpp"
 #include "mpsph/sph/decoupling.hpp"
 #include "mpsph/sph/params.hpp"
@@ -155,6 +156,7 @@ class Simulation final : private RunAccess {
     double h = 0, c = 0, vsig = 0, rho = 0;
   };
   SmallestStep smallest_step_;
+  static constexpr const char* kDensityFallback = "DensityFallback";
   void cool_gas();  // the cooling module, if on, over every closed step
   // stars_and_metals.cpp: the star-formation module's spawns applied to the
   // store; the chemistry module's events scattered onto gas neighbours.
@@ -169,7 +171,13 @@ class Simulation final : private RunAccess {
                       std::vector<std::size_t>* receivers = nullptr);
   void promote_and_reset(std::span<const std::size_t> candidates);
   void renew_density(std::span<const std::size_t> local);
-  void renew_density_keeping_energy(std::span<const std::size_t> local);
+  // target: specific energies to hold (default: each particle's current u)
+  void renew_density_keeping_energy(std::span<const std::size_t> local, std::vector<double> target = {});
+  // After a density computation of `w` (ws() indices): particles whose
+  // density switched between the decoupled sum and the count-everyone
+  // fallback get the entropy that holds u_before (when given).
+  void note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
+                          std::span<const double> u_before);
   void wake_heated(std::size_t i);
   // Local index of world (replica) index w if this rank owns it; w itself on one rank.
   std::optional<std::size_t> owned(std::size_t w) const;
@@ -246,6 +254,7 @@ class Simulation final : private RunAccess {
   double radiated_ = 0.0;  // cumulative, this rank
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
   double density_renewal_ = 0.0;        // cumulative, this rank (Energies::density_renewal)
+  std::uint64_t density_mode_switches_ = 0;  // note_density_modes, this rank
   std::array<double, kNumTypes> eps_type_{};  // Plummer-equivalent softening per type
   std::vector<double> eps_;    // ... per particle (on_store_changed)
   std::vector<double> hsoft_;  // spline support per particle (gravity::spline_support)

@@ -50,6 +50,7 @@ struct DensityReport {
   // Decoupled particles that found too few coupled neighbours and counted
   // all of them instead (kDecoupledGrowthLimit below).
   std::size_t n_decoupling_fallback = 0;
+  std::vector<std::size_t> fallback;  // ... their indices
 };
 
 // A decoupled particle whose H would grow beyond this factor in one call
@@ -234,6 +235,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
       // (a second call, so that the decoupled loop's code is that of the standard one)
       const DensityReport again = compute_density(store, finder, p, std::span<const std::size_t>(fallback));
       rep.n_decoupling_fallback += fallback.size();
+      rep.fallback = std::move(fallback);
       rep.total_passes += again.total_passes;
       rep.max_passes = std::max(rep.max_passes, again.max_passes);
     }
