@@ -542,6 +542,9 @@ void Simulation::end_segment() {
               std::to_string(wall_seconds() - wall_start_) + " s wall");
     for (const auto& m : modules_)
       for (const std::string& w : m->final_report()) log::warn(w);
+    if (const std::uint64_t n = comm_.sum(density_mode_switches_); n > 0)
+      log::info("decoupling: " + std::to_string(n) +
+                " switches between a particle's decoupled density and the count-everyone fallback kept its thermal energy");
     return;
   }
   // Start the next segment: everybody is at its beginning, bins re-chosen.

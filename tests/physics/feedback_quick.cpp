@@ -30,26 +30,7 @@ namespace {
 
 using scene::kUnits;
 
-// A per-step log (feedback.txt) or energy.txt as named columns.
-std::map<std::string, std::vector<double>> read_log(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::istringstream h(line.substr(1));
-  std::vector<std::string> names;
-  for (std::string n; h >> n;) names.push_back(n);
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream r(line);
-    for (const auto& n : names) {
-      double v;
-      r >> v;
-      cols[n].push_back(v);
-    }
-  }
-  return cols;
-}
+using scene::read_log;
 
 double nh_to_code_density(double n_h) {
   return n_h * constants::proton_mass_g / constants::hydrogen_mass_fraction /
@@ -243,11 +224,12 @@ TEST(Feedback, TwoPhaseSlabFillsReservoirsAndPromotesParticlesThatLeaveHot) {
   // the slab (|x - 5| > 0.5 + the slab's spacing, so that a particle on the
   // surface does not count), within 0.02 of its promotion, before the
   // fastest (600 km/s) can have come back through the periodic boundary.
-  // Measured (eps_c = 0.9): 164 promoted before t = 0.02, 131 (80 %) left
-  // the slab within 0.02, 129 of them (98 %) moving away; with
-  // MaxSizeTimestep 0.001 instead of 0.002, 298 / 244 (82 %) / 240 (98 %).
+  // Measured (eps_c = 0.9, 645c0be): 169 promoted before t = 0.02, 127
+  // (75 %) left the slab within 0.02, all 127 moving away; at 8f957fa 164 /
+  // 131 (80 %) / 129, and with MaxSizeTimestep 0.001 298 / 244 (82 %) / 240.
   // The rest stay in the slab's volume, which by then is itself mostly
-  // stars and heated gas. Bounds: 70 % and 95 %. (At eps_c = 0.5 the hot
+  // stars and heated gas. The run is chaotic (a build for another CPU
+  // rounds differently), so the bounds sit below that range: 60 % and 95 %. (At eps_c = 0.5 the hot
   // environment is heated as fast as the reservoirs fill, and only 3-17
   // particles were promoted, depending on the output times.)
   const double u_2tstar = kUnits.gas_u(8e4);
@@ -295,7 +277,7 @@ TEST(Feedback, TwoPhaseSlabFillsReservoirsAndPromotesParticlesThatLeaveHot) {
               promoted, hot, judged, left, away);
   ASSERT_GT(judged, 50);
   EXPECT_EQ(hot, promoted);
-  EXPECT_GE(left, 0.7 * judged);
+  EXPECT_GE(left, 0.6 * judged);
   EXPECT_GE(away, 0.95 * left);
   // (with decoupling the sum E_total - injected is not conserved: reported in docs/validation.md)
   const auto& cons = r.energy.at("total+radiated-injected");

@@ -1,9 +1,13 @@
 #pragma once
 // A static periodic lattice of gas for the module scenes (cooling, star
 // formation, enrichment): uniform density and temperature, no pressure
-// gradients, h = 0.7 units; and reading one dataset of a snapshot.
+// gradients, h = 0.7 units; reading one dataset of a snapshot, and a
+// per-step log (energy.txt, sfr.txt, feedback.txt) as named columns.
 
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -52,6 +56,27 @@ inline std::vector<double> read_column(const std::filesystem::path& snapshot, in
 
 inline std::vector<double> read_gas_column(const std::filesystem::path& snapshot, const std::string& name) {
   return read_column(snapshot, 0, name);
+}
+
+// A log whose first line names the columns ("# time ..."); later comment lines are skipped.
+inline std::map<std::string, std::vector<double>> read_log(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::istringstream h(line.substr(1));
+  std::vector<std::string> names;
+  for (std::string n; h >> n;) names.push_back(n);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream r(line);
+    for (const auto& n : names) {
+      double v;
+      r >> v;
+      cols[n].push_back(v);
+    }
+  }
+  return cols;
 }
 
 }  // namespace mpsph::scene

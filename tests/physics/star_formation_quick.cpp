@@ -39,27 +39,6 @@ double nh_at(double factor) { return factor * kRhoStarCgs * constants::hydrogen_
 
 const char* kBoxKeys = "GravityOn 0\nBoxSize 10\nHubbleParam 0.7\nSofteningComovingClass0 0.01\n";
 
-// sfr.txt as named columns.
-std::map<std::string, std::vector<double>> read_sfr(const std::filesystem::path& out) {
-  std::ifstream in(out / "sfr.txt");
-  std::string line;
-  std::getline(in, line);
-  std::istringstream h(line.substr(1));
-  std::vector<std::string> names;
-  for (std::string n; h >> n;) names.push_back(n);
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream r(line);
-    for (const auto& n : names) {
-      double v;
-      r >> v;
-      cols[n].push_back(v);
-    }
-  }
-  return cols;
-}
-
 double tau_dyn(double rho) { return 1.0 / std::sqrt(4 * M_PI * kUnits.G() * rho); }
 
 TEST(StarFormation, GasDensityFollowsTheAnalyticDepletion) {
@@ -103,7 +82,7 @@ TEST(StarFormation, NoStarsBelowTheDensityOrAboveTheTemperatureThreshold) {
                   "MaxSizeTimestep %.17g\n",
                   kBoxKeys, 10 * tau, 10 * tau, tau / 20);
     const auto res = scene::run_scene("sf_thresholds", b.ics, keys, b.info);
-    const auto sfr = read_sfr(res.out);
+    const auto sfr = scene::read_log(res.out / "sfr.txt");
     ASSERT_FALSE(sfr.at("stellar_mass_formed").empty());
     EXPECT_EQ(sfr.at("stellar_mass_formed").back(), 0.0) << "rho = " << factor << " rho*, T = " << T;
     ParticleStore s;
@@ -192,7 +171,7 @@ TEST(Enrichment, SNIaComeAtTheirDelayAfterBirthAndNotBefore) {
   const double delay_gyr = 0.05;
   auto live = enriched_box("enrich_snia", delay_gyr, delay_gyr);
   const double delay = delay_gyr * constants::seconds_per_gyr / kUnits.time_to_s(1.0);
-  const auto sfr = read_sfr(live.out);
+  const auto sfr = scene::read_log(live.out / "sfr.txt");
   const auto& t = sfr.at("time");
   const auto& n2 = sfr.at("snii_events");
   const auto& n1a = sfr.at("snia_events");
