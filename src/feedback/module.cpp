@@ -18,7 +18,7 @@ constexpr const char* kReservoir = "HotPhaseReservoirEnergy";
 constexpr const char* kFlag = "PromotionFlag";
 constexpr const char* kCount = "PromotionCount";
 constexpr const char* kLastPromotion = "LastPromotionTime";
-constexpr const char* kHeatedAt = "FeedbackHeatedAt";  // internal: time of the last hot deposit or promotion
+constexpr const char* kHeatedAt = kHeatedAtField;
 
 void declare(ParameterRegistry& r) {
   using namespace param;

@@ -289,14 +289,17 @@ void Simulation::compute_density() {
   ParticleStore& s = ws();
   const bool running = started_ && steps_ + ti_now_ > 0;
   const double e_predicted = running ? active_gas_thermal_energy() : 0.0;
-  std::vector<double> u_predicted;
+  std::vector<double> u_predicted, rho_predicted;
   if (running && decoupling_.on) {
     const auto& a = s.get<double>(sph::field::entropy);
     const auto& rho = s.get<double>(sph::field::density);
-    for (std::size_t i : ws_active_gas()) u_predicted.push_back(sph::u_from_entropy(a[i], rho[i], sph_.gamma));
+    for (std::size_t i : ws_active_gas()) {
+      u_predicted.push_back(sph::u_from_entropy(a[i], rho[i], sph_.gamma));
+      rho_predicted.push_back(rho[i]);
+    }
   }
   const sph::DensityReport rep = hydro_density(s, gas_tree_, sph_, ws_active_gas(), decoupling_, box_size_);
-  note_density_modes(rep, ws_active_gas(), u_predicted);
+  note_density_modes(rep, ws_active_gas(), u_predicted, rho_predicted);
   // At start-up the entropy is only known after the density (start_up).
   if (running) {
     sph::update_thermodynamics(s, sph_, ws_active_gas());
@@ -307,14 +310,24 @@ void Simulation::compute_density() {
   gas_tree_.update_hmax(s.get<double>(sph::field::hsml));
 }
 
-// The decoupled density of a hot particle among cold gas and the fallback
-// that counts everyone (sph::kDecoupledGrowthLimit) can differ by 10^5 and
-// more; at fixed A its u would follow by that ratio^(2/3) with no work done
-// (F12-0.5 at 8f957fa: one switch raised the gas's thermal energy from
-// 7e3 to 1.5e7 code units). The switch is a change of definition, not of
-// the gas, so the particle keeps its thermal energy across it.
+// With decoupling a hot particle's density counts only the neighbours it
+// does not ignore, so it jumps whenever that set changes: a neighbour heated
+// above A_i/alpha joins it, the shock test lets one in or out, or the
+// particle switches between the decoupled sum and the count-everyone
+// fallback (the two differ by 10^5 and more for a hot particle among cold
+// gas). At fixed A its u follows by the density ratio^(gamma-1) with no work
+// done: F12-0.5 at 645c0be gained 1.1e8 code units of thermal energy so
+// (40 |E_0|, booked in density_renewal). Such a jump is a change of
+// definition, not of the gas, so a particle whose density switched mode, or
+// came out more than kDensityJump times off its prediction (the drift
+// predicts the flow's compression, to a few per cent) after supernova
+// heating or promotion made it one of the particles with an entropy far
+// above its surroundings', keeps the u it had. (Issue 8's jumps of gas
+// that no supernova touched stay at fixed A and booked in density_renewal:
+// holding them too would also drop their share of the prediction error,
+// which the integrator pays for, and break energy.txt's account of them.)
 void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
-                                    std::span<const double> u_before) {
+                                    std::span<const double> u_before, std::span<const double> rho_before) {
   if (!decoupling_.on) return;
   ParticleStore& s = ws();
   auto& mode = s.get<std::uint8_t>(kDensityFallback);
@@ -323,13 +336,20 @@ void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<con
   auto& a = s.get<double>(sph::field::entropy);
   auto& a_mid = s.get<double>(sph::field::entropy_mid);
   const auto& rho = s.get<double>(sph::field::density);
+  const std::vector<double>* heated =
+      s.has(feedback::kHeatedAtField) ? &s.get<double>(feedback::kHeatedAtField) : nullptr;
   for (std::size_t k = 0; k < w.size(); ++k) {
     const std::size_t i = w[k];
-    if (now[i] != mode[i] && !u_before.empty()) {
-      const double a_new = sph::entropy_from_u(u_before[k], rho[i], sph_.gamma);
-      a_mid[i] += a_new - a[i];
-      a[i] = a_new;
-      ++density_mode_switches_;
+    if (!u_before.empty()) {
+      const double ratio = rho[i] / rho_before[k];
+      const bool jump = heated && std::isfinite((*heated)[i]) && (ratio > kDensityJump || ratio < 1.0 / kDensityJump);
+      if (now[i] != mode[i] || jump) {
+        const double a_new = sph::entropy_from_u(u_before[k], rho[i], sph_.gamma);
+        density_jumps_held_ += s.mass()[i] * (sph::u_from_entropy(a[i], rho[i], sph_.gamma) - u_before[k]);
+        a_mid[i] += a_new - a[i];
+        a[i] = a_new;
+        ++density_mode_switches_;
+      }
     }
     mode[i] = now[i];
   }
@@ -544,7 +564,9 @@ void Simulation::end_segment() {
       for (const std::string& w : m->final_report()) log::warn(w);
     if (const std::uint64_t n = comm_.sum(density_mode_switches_); n > 0)
       log::info("decoupling: " + std::to_string(n) +
-                " switches between a particle's decoupled density and the count-everyone fallback kept its thermal energy");
+                " density jumps (a change of the decoupled neighbour set or of the fallback) kept the particle's u; at "
+                "fixed A they would have changed the thermal energy by " + std::to_string(comm_.sum(density_jumps_held_)) +
+                " (code units)");
     return;
   }
   // Start the next segment: everybody is at its beginning, bins re-chosen.

@@ -392,7 +392,7 @@ void Simulation::renew_density(std::span<const std::size_t> local) {
   }
   ParticleStore& s = ws();
   // (the callers decide what the particles' energies do across the renewal)
-  note_density_modes(hydro_density(s, gas_tree_, sph_, w, decoupling_, box_size_), w, {});
+  note_density_modes(hydro_density(s, gas_tree_, sph_, w, decoupling_, box_size_), w, {}, {});
   sph::update_thermodynamics(s, sph_, w);
   if (distributed_) {
     const auto t = timed(Area::communication);

@@ -29,6 +29,10 @@ namespace mpsph::feedback {
 
 ModuleKind module_kind();
 
+// Internal gas column: time of the particle's last hot deposit, noise reset
+// or promotion (-inf: never).
+inline constexpr const char* kHeatedAtField = "FeedbackHeatedAt";
+
 // A cold particle's hot environment (physics.md §8.3): the neighbours that
 // are decoupled from it, and the arithmetic means of their A and rho.
 struct HotEnvironment {

@@ -175,9 +175,11 @@ class Simulation final : private RunAccess {
   void renew_density_keeping_energy(std::span<const std::size_t> local, std::vector<double> target = {});
   // After a density computation of `w` (ws() indices): particles whose
   // density switched between the decoupled sum and the count-everyone
-  // fallback get the entropy that holds u_before (when given).
+  // fallback, or jumped by more than kDensityJump from rho_before, get the
+  // entropy that holds u_before (when given).
   void note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
-                          std::span<const double> u_before);
+                          std::span<const double> u_before, std::span<const double> rho_before);
+  static constexpr double kDensityJump = 10.0;
   void wake_heated(std::size_t i);
   // Local index of world (replica) index w if this rank owns it; w itself on one rank.
   std::optional<std::size_t> owned(std::size_t w) const;
@@ -255,6 +257,7 @@ class Simulation final : private RunAccess {
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
   double density_renewal_ = 0.0;        // cumulative, this rank (Energies::density_renewal)
   std::uint64_t density_mode_switches_ = 0;  // note_density_modes, this rank
+  double density_jumps_held_ = 0.0;          // ... the thermal energy they would have changed
   std::array<double, kNumTypes> eps_type_{};  // Plummer-equivalent softening per type
   std::vector<double> eps_;    // ... per particle (on_store_changed)
   std::vector<double> hsoft_;  // spline support per particle (gravity::spline_support)
