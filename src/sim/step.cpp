@@ -333,8 +333,7 @@ void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<con
   auto& mode = s.get<std::uint8_t>(kDensityFallback);
   std::vector<std::uint8_t> now(s.n_gas(), 0);
   for (std::size_t i : rep.fallback) now[i] = 1;
-  auto& a = s.get<double>(sph::field::entropy);
-  auto& a_mid = s.get<double>(sph::field::entropy_mid);
+  const auto& a = s.get<double>(sph::field::entropy);
   const auto& rho = s.get<double>(sph::field::density);
   const std::vector<double>* heated =
       s.has(feedback::kHeatedAtField) ? &s.get<double>(feedback::kHeatedAtField) : nullptr;
@@ -344,15 +343,25 @@ void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<con
       const double ratio = rho[i] / rho_before[k];
       const bool jump = heated && std::isfinite((*heated)[i]) && (ratio > kDensityJump || ratio < 1.0 / kDensityJump);
       if (now[i] != mode[i] || jump) {
-        const double a_new = sph::entropy_from_u(u_before[k], rho[i], sph_.gamma);
         density_jumps_held_ += s.mass()[i] * (sph::u_from_entropy(a[i], rho[i], sph_.gamma) - u_before[k]);
-        a_mid[i] += a_new - a[i];
-        a[i] = a_new;
+        hold_thermal_energy(s, i, sph::entropy_from_u(u_before[k], rho[i], sph_.gamma));
         ++density_mode_switches_;
       }
     }
     mode[i] = now[i];
   }
+}
+
+// Sets gas particle i's entropy to a_new, its midpoint entropy and entropy
+// rate scaled alike: a shift of the midpoint by a_new - A could turn it
+// negative after a step of strong viscous heating (F12-0.5 at 9f6bd20: A =
+// -5.9e6), and the physical heating rate du/dt stays what it was.
+void Simulation::hold_thermal_energy(ParticleStore& s, std::size_t i, double a_new) {
+  auto& a = s.get<double>(sph::field::entropy);
+  const double f = a_new / a[i];
+  s.get<double>(sph::field::entropy_mid)[i] *= f;
+  s.get<double>(sph::field::entropy_rate)[i] *= f;
+  a[i] = a_new;
 }
 
 double Simulation::active_gas_thermal_energy() {

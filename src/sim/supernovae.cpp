@@ -363,10 +363,7 @@ void Simulation::renew_density_keeping_energy(std::span<const std::size_t> local
     for (std::size_t k = 0; k < local.size(); ++k) {
       const std::size_t i = local[k];
       const double rho = (*col_.density)[i];
-      const double a = sph::entropy_from_u(target[k], rho, gamma);
-      const double da = a - (*col_.entropy)[i];
-      (*col_.entropy)[i] = a;
-      (*col_.entropy_mid)[i] += da;
+      hold_thermal_energy(store_, i, sph::entropy_from_u(target[k], rho, gamma));
       moved = moved || std::abs(rho / rho_old[k] - 1.0) > 1e-3;
     }
     sph::update_thermodynamics(store_, sph_, local);

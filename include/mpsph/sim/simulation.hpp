@@ -180,6 +180,7 @@ class Simulation final : private RunAccess {
   void note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
                           std::span<const double> u_before, std::span<const double> rho_before);
   static constexpr double kDensityJump = 10.0;
+  void hold_thermal_energy(ParticleStore& s, std::size_t i, double a_new);
   void wake_heated(std::size_t i);
   // Local index of world (replica) index w if this rank owns it; w itself on one rank.
   std::optional<std::size_t> owned(std::size_t w) const;
