@@ -31,10 +31,11 @@ bool Simulation::step() {
   close_active_steps();
   ++steps_;
   // 7. Stars from the gas whose steps closed, and the supernovae of new
-  // stars (SNII) and of stars whose SNIa delay has passed.
+  // stars (SNII) and of stars whose SNIa delay has passed: metals, energy,
+  // reservoirs and promotions (supernovae.cpp).
   form_stars();
-  enrich();
-  write_sfr_line();
+  supernovae();
+  write_step_logs();
   // 8. Output times are segment ends, where every particle is synchronised.
   if (ti_now_ == time::kSpan) end_segment();
   if (finished_) return false;
@@ -84,15 +85,23 @@ void Simulation::start_up() {
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
   for (const auto& m : modules_) info_log_.line("# " + m->summary());
   energy_log_ = LogFile(out_dir_ / "energy.txt", energy_header(), comm_.root());
-  {
+  // Per-step logs (sfr.txt, feedback.txt): the columns of every module that names the file.
+  for (const auto& m : modules_) {
+    const std::vector<LogColumn> cols = m->step_columns();
+    if (cols.empty()) continue;
+    auto it = std::find_if(step_logs_.begin(), step_logs_.end(), [&](const StepLog& l) { return l.file == m->step_log(); });
+    if (it == step_logs_.end()) it = step_logs_.insert(step_logs_.end(), StepLog{m->step_log(), {}, {}});
+    it->columns.insert(it->columns.end(), cols.begin(), cols.end());
+  }
+  for (StepLog& l : step_logs_) {
     std::string names = "# time", units = "# units: time=code_time";
-    for (const auto& m : modules_)
-      for (const LogColumn& c : m->sfr_columns()) {
-        names += " " + c.name;
-        units += " " + c.name + "=" + c.unit;
-      }
-    if (names != "# time")
-      sfr_log_ = LogFile(out_dir_ / "sfr.txt", names + "\n" + units + " (one line per step; rates and events of the step, totals since the start)", comm_.root());
+    for (const LogColumn& c : l.columns) {
+      names += " " + c.name;
+      units += " " + c.name + "=" + c.unit;
+    }
+    l.log = LogFile(out_dir_ / l.file,
+                    names + "\n" + units + " (one line per step; rates and events of the step, totals since the start)",
+                    comm_.root());
   }
   std::string header = "# step time";
   for (const auto& n : timers_.names()) header += " " + n;
@@ -280,7 +289,17 @@ void Simulation::compute_density() {
   ParticleStore& s = ws();
   const bool running = started_ && steps_ + ti_now_ > 0;
   const double e_predicted = running ? active_gas_thermal_energy() : 0.0;
-  hydro_density(s, gas_tree_, sph_, ws_active_gas(), decoupling_, box_size_);
+  std::vector<double> u_predicted, rho_predicted;
+  if (running && decoupling_.on) {
+    const auto& a = s.get<double>(sph::field::entropy);
+    const auto& rho = s.get<double>(sph::field::density);
+    for (std::size_t i : ws_active_gas()) {
+      u_predicted.push_back(sph::u_from_entropy(a[i], rho[i], sph_.gamma));
+      rho_predicted.push_back(rho[i]);
+    }
+  }
+  const sph::DensityReport rep = hydro_density(s, gas_tree_, sph_, ws_active_gas(), decoupling_, box_size_);
+  note_density_modes(rep, ws_active_gas(), u_predicted, rho_predicted);
   // At start-up the entropy is only known after the density (start_up).
   if (running) {
     sph::update_thermodynamics(s, sph_, ws_active_gas());
@@ -289,6 +308,60 @@ void Simulation::compute_density() {
   share_active_gas();
   // Active particles' new h must be visible to every later pair search.
   gas_tree_.update_hmax(s.get<double>(sph::field::hsml));
+}
+
+// With decoupling a hot particle's density counts only the neighbours it
+// does not ignore, so it jumps whenever that set changes: a neighbour heated
+// above A_i/alpha joins it, the shock test lets one in or out, or the
+// particle switches between the decoupled sum and the count-everyone
+// fallback (the two differ by 10^5 and more for a hot particle among cold
+// gas). At fixed A its u follows by the density ratio^(gamma-1) with no work
+// done: F12-0.5 at 645c0be gained 1.1e8 code units of thermal energy so
+// (40 |E_0|, booked in density_renewal). Such a jump is a change of
+// definition, not of the gas, so a particle whose density switched mode, or
+// came out more than kDensityJump times off its prediction (the drift
+// predicts the flow's compression, to a few per cent) after supernova
+// heating or promotion made it one of the particles with an entropy far
+// above its surroundings', keeps the u it had. (Issue 8's jumps of gas
+// that no supernova touched stay at fixed A and booked in density_renewal:
+// holding them too would also drop their share of the prediction error,
+// which the integrator pays for, and break energy.txt's account of them.)
+void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
+                                    std::span<const double> u_before, std::span<const double> rho_before) {
+  if (!decoupling_.on) return;
+  ParticleStore& s = ws();
+  auto& mode = s.get<std::uint8_t>(kDensityFallback);
+  std::vector<std::uint8_t> now(s.n_gas(), 0);
+  for (std::size_t i : rep.fallback) now[i] = 1;
+  const auto& a = s.get<double>(sph::field::entropy);
+  const auto& rho = s.get<double>(sph::field::density);
+  const std::vector<double>* heated =
+      s.has(feedback::kHeatedAtField) ? &s.get<double>(feedback::kHeatedAtField) : nullptr;
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const std::size_t i = w[k];
+    if (!u_before.empty()) {
+      const double ratio = rho[i] / rho_before[k];
+      const bool jump = heated && std::isfinite((*heated)[i]) && (ratio > kDensityJump || ratio < 1.0 / kDensityJump);
+      if (now[i] != mode[i] || jump) {
+        density_jumps_held_ += s.mass()[i] * (sph::u_from_entropy(a[i], rho[i], sph_.gamma) - u_before[k]);
+        hold_thermal_energy(s, i, sph::entropy_from_u(u_before[k], rho[i], sph_.gamma));
+        ++density_mode_switches_;
+      }
+    }
+    mode[i] = now[i];
+  }
+}
+
+// Sets gas particle i's entropy to a_new, its midpoint entropy and entropy
+// rate scaled alike: a shift of the midpoint by a_new - A could turn it
+// negative after a step of strong viscous heating (F12-0.5 at 9f6bd20: A =
+// -5.9e6), and the physical heating rate du/dt stays what it was.
+void Simulation::hold_thermal_energy(ParticleStore& s, std::size_t i, double a_new) {
+  auto& a = s.get<double>(sph::field::entropy);
+  const double f = a_new / a[i];
+  s.get<double>(sph::field::entropy_mid)[i] *= f;
+  s.get<double>(sph::field::entropy_rate)[i] *= f;
+  a[i] = a_new;
 }
 
 double Simulation::active_gas_thermal_energy() {
@@ -376,12 +449,29 @@ void Simulation::new_timesteps() {
     sph::courant_timesteps(store_, sph_, active_gas_, courant);
   }
   std::size_t kg = 0;
+  smallest_step_ = {};
   for (std::size_t i : active_) {
     double dt = dt_max_;
+    const char* why = "MaxSizeTimestep";
+    auto take = [&](double d, const char* w) {
+      if (d < dt) {
+        dt = d;
+        why = w;
+      }
+    };
     const double a = std::sqrt(acc[i][0] * acc[i][0] + acc[i][1] * acc[i][1] + acc[i][2] * acc[i][2]);
-    if (gravity_on_) dt = time::dt_gravity(eta_, eps_[i], a, dt_max_);
-    if (gas_active && i < store_.n_gas()) dt = std::min(dt, courant[kg++]);
-    for (const auto& m : modules_) dt = std::min(dt, m->timestep_limit(store_, i));
+    if (gravity_on_) take(time::dt_gravity(eta_, eps_[i], a, dt_max_), "gravity");
+    if (gas_active && i < store_.n_gas()) take(courant[kg++], "Courant");
+    for (const auto& m : modules_) take(m->timestep_limit(store_, i), "module");
+    if (dt < smallest_step_.dt) {
+      smallest_step_ = {dt, store_.id()[i], why, a, hydro_on_ && i < store_.n_gas()};
+      if (smallest_step_.gas) {
+        smallest_step_.h = (*col_.hsml)[i];
+        smallest_step_.c = store_.get<double>(sph::field::sound_speed)[i];
+        smallest_step_.vsig = store_.get<double>(sph::field::max_vsig)[i];
+        smallest_step_.rho = (*col_.density)[i];
+      }
+    }
     if (dt < dt_min_ || time::bin_for_timestep(dt, seg_) < 0) {
       fail("particle ID " + std::to_string(store_.id()[i]) + " (type " + std::to_string(store_.type()[i]) +
            ") needs a timestep of " + std::to_string(dt) + " at t = " + std::to_string(time()) +
@@ -408,7 +498,7 @@ void Simulation::apply_timestep_limiter() {
   const auto& wbin = s.get<std::uint8_t>("TimeBin");
   dt_gas_.resize(s.n_gas());
   for (std::size_t i = 0; i < s.n_gas(); ++i) dt_gas_[i] = seg_.interval(0, time::bin_ticks(wbin[i]));
-  sph::LimiterResult lim = sph::limit_timesteps(s, gas_tree_, ws_active_gas(), dt_gas_);
+  sph::LimiterResult lim = hydro_limiter(s, gas_tree_, ws_active_gas(), dt_gas_, decoupling_, box_size_);
   for (std::size_t k = 0; k < active_gas_.size(); ++k) {
     const std::size_t i = active_gas_[k];
     const int b = time::bin_for_timestep(dt_gas_[ws_active_gas()[k]] * (1 + 1e-12), seg_);
@@ -481,6 +571,11 @@ void Simulation::end_segment() {
               std::to_string(wall_seconds() - wall_start_) + " s wall");
     for (const auto& m : modules_)
       for (const std::string& w : m->final_report()) log::warn(w);
+    if (const std::uint64_t n = comm_.sum(density_mode_switches_); n > 0)
+      log::info("decoupling: " + std::to_string(n) +
+                " density jumps (a change of the decoupled neighbour set or of the fallback) kept the particle's u; at "
+                "fixed A they would have changed the thermal energy by " + std::to_string(comm_.sum(density_jumps_held_)) +
+                " (code units)");
     return;
   }
   // Start the next segment: everybody is at its beginning, bins re-chosen.

@@ -20,9 +20,11 @@
 #include "mpsph/domain/replica.hpp"
 #include "mpsph/chemistry/module.hpp"
 #include "mpsph/cooling/module.hpp"
+#include "mpsph/feedback/module.hpp"
 #include "mpsph/starform/module.hpp"
 #include "mpsph/gravity/gravity.hpp"
 #include "mpsph/sim/modules.hpp"
+#include "mpsph/sph/density.hpp"
 #include "mpsph/sim/outputs.hpp"
 #include "mpsph/sph/decoupling.hpp"
 #include "mpsph/sph/params.hpp"
@@ -46,12 +48,28 @@ struct Energies {
   // leaves or joins a density sum.
   double density_renewal = 0;
 
+  // Cumulative thermal energy put into the gas by supernova feedback (hot
+  // deposits, promotions, noise resets); 0 without feedback.
+  double injected = 0;
+
   Vec3 momentum{};
   Vec3 angular_momentum{};
   std::vector<double> module_columns;  // the modules' energy.txt columns, in their order
   double total() const { return kinetic + thermal + potential; }
   // What an isolated run conserves: total plus what was radiated away.
   double total_with_radiated() const { return total() + radiated; }
+  // ... and with feedback, minus what the supernovae put in.
+  double conserved() const { return total() + radiated - injected; }
+};
+
+// Gas neighbours of a point with kernel weights (supernovae.cpp; indices of
+// the store the force loops see).
+struct KernelSet {
+  std::vector<std::pair<std::size_t, double>> members;  // (gas index, weight); the weights sum to 1
+  double h = 0.0;
+};
+struct PhaseSets {
+  KernelSet cold, hot;
 };
 
 // Areas of timings.txt, in column order: the one place their names are
@@ -128,11 +146,44 @@ class Simulation final : private RunAccess {
   void collect_forces();
   void kick_half(bool opening);
   void new_timesteps();
+  // The active particle with the smallest new step (before the limiter), for the progress line.
+  struct SmallestStep {
+    double dt = std::numeric_limits<double>::infinity();
+    std::uint64_t id = 0;
+    const char* why = "";
+    double acc = 0;
+    bool gas = false;
+    double h = 0, c = 0, vsig = 0, rho = 0;
+  };
+  SmallestStep smallest_step_;
+  static constexpr const char* kDensityFallback = "DensityFallback";
   void cool_gas();  // the cooling module, if on, over every closed step
   // stars_and_metals.cpp: the star-formation module's spawns applied to the
   // store; the chemistry module's events scattered onto gas neighbours.
   void form_stars();
-  void enrich();
+  // supernovae.cpp: the chemistry module's events (and, with feedback, the
+  // energy split, reservoirs, promotions) scattered onto gas neighbours.
+  void supernovae();
+  KernelSet nearest_gas(const Vec3& pos, std::size_t want) const;
+  PhaseSets phase_neighbours(const Vec3& pos, std::uint64_t exclude_id, double r_cap, bool want_hot) const;
+  // (local receivers appended to `receivers` if given)
+  void deposit_metals(const KernelSet& k, const chemistry::Event& e, double fraction,
+                      std::vector<std::size_t>* receivers = nullptr);
+  void promote_and_reset(std::span<const std::size_t> candidates);
+  void renew_density(std::span<const std::size_t> local);
+  // target: specific energies to hold (default: each particle's current u)
+  void renew_density_keeping_energy(std::span<const std::size_t> local, std::vector<double> target = {});
+  // After a density computation of `w` (ws() indices): particles whose
+  // density switched between the decoupled sum and the count-everyone
+  // fallback, or jumped by more than kDensityJump from rho_before, get the
+  // entropy that holds u_before (when given).
+  void note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
+                          std::span<const double> u_before, std::span<const double> rho_before);
+  static constexpr double kDensityJump = 10.0;
+  void hold_thermal_energy(ParticleStore& s, std::size_t i, double a_new);
+  void wake_heated(std::size_t i);
+  // Local index of world (replica) index w if this rank owns it; w itself on one rank.
+  std::optional<std::size_t> owned(std::size_t w) const;
   void apply_timestep_limiter();
   void end_segment();
   void check_finite();
@@ -142,7 +193,7 @@ class Simulation final : private RunAccess {
   void write_progress_line();
   void write_timings_line();
   void write_domain_line();
-  void write_sfr_line();
+  void write_step_logs();  // sfr.txt, feedback.txt, ...
   std::string energy_header() const;
   std::string global_bin_summary() const;
   // Wall time of one area of the step for the scope of the returned object.
@@ -200,10 +251,14 @@ class Simulation final : private RunAccess {
   cooling::CoolingModule* cooling_ = nullptr;  // null: cooling off
   starform::StarFormationModule* starform_ = nullptr;
   chemistry::ChemistryModule* chemistry_ = nullptr;
+  feedback::FeedbackModule* feedback_ = nullptr;
+  std::vector<feedback::Handover> handovers_;  // reservoirs passed on by this step's star formation
   std::size_t born_first_ = 0;  // stars from here to the end of the store were born this step
   double radiated_ = 0.0;  // cumulative, this rank
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
   double density_renewal_ = 0.0;        // cumulative, this rank (Energies::density_renewal)
+  std::uint64_t density_mode_switches_ = 0;  // note_density_modes, this rank
+  double density_jumps_held_ = 0.0;          // ... the thermal energy they would have changed
   std::array<double, kNumTypes> eps_type_{};  // Plummer-equivalent softening per type
   std::vector<double> eps_;    // ... per particle (on_store_changed)
   std::vector<double> hsoft_;  // spline support per particle (gravity::spline_support)
@@ -255,7 +310,13 @@ class Simulation final : private RunAccess {
   double wall_start_ = 0.0;
   long progress_every_ = 1;
 
-  LogFile energy_log_, timings_log_, info_log_, sfr_log_;
+  LogFile energy_log_, timings_log_, info_log_;
+  struct StepLog {
+    std::string file;
+    LogFile log;
+    std::vector<LogColumn> columns;
+  };
+  std::vector<StepLog> step_logs_;
 };
 
 }  // namespace mpsph::sim

@@ -2,8 +2,15 @@
 // SPH density and smoothing-length iteration (physics.md §2.2).
 //
 // For each listed gas particle, H is iterated until the mass in the kernel
-// matches DesNumNgb mean masses: N_i = (4pi/3) H^3 rho_i / m_bar within
-// DesNumNgb +- MaxNumNgbDeviation. Each pass is one neighbour sweep. A bracket
+// matches DesNumNgb reference masses: N_i = (4pi/3) H^3 rho_i / m_ref,i within
+// DesNumNgb +- MaxNumNgbDeviation, m_ref,i = max(m_bar, m_i). For a particle
+// no heavier than the mean that is the mass form of physics.md §2.2. A
+// heavier one (mass return piles ejecta onto the few hot particles near a
+// starburst: 3 m_bar measured in F12-0.5) would meet N m_bar with its own
+// self term, (4pi/3) H^3 m_i W(0, H) = (32/3) m_i, and end with no
+// neighbour; with m_i as its reference it keeps about DesNumNgb m_i/m_bar.
+// The constraint stays H_i^3 rho_i = constant between mass changes, which
+// is all the grad-h equations of motion need to conserve energy. Each pass is one neighbour sweep. A bracket
 // [L, R] is kept from the passes that fell short / overshot; Newton steps on
 // N(H) are used while they stay inside it (or, unbracketed, while N is within
 // half of the target), otherwise H grows/shrinks by 1.26 (unbracketed) or the
@@ -43,6 +50,7 @@ struct DensityReport {
   // Decoupled particles that found too few coupled neighbours and counted
   // all of them instead (kDecoupledGrowthLimit below).
   std::size_t n_decoupling_fallback = 0;
+  std::vector<std::size_t> fallback;  // ... their indices
 };
 
 // A decoupled particle whose H would grow beyond this factor in one call
@@ -149,7 +157,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
   // creeps up on the target from one side without ever closing a bracket.
   const double dev = std::max(p.max_num_ngb_deviation, 1e-9 * n0);
   const double n_lo = n0 - dev, n_hi = n0 + dev;
-  const double vol_fac = 4.0 * std::numbers::pi / 3.0 / m_bar;
+  const double vol_fac = 4.0 * std::numbers::pi / 3.0;
   double guess = 0.0;
 
   for (const std::size_t i : active)
@@ -164,6 +172,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
     }
     h = std::max(h, p.min_hsml);
     const double h_start = h;
+    const double m_ref = std::max(m_bar, g.mass[i]);
     double left = 0.0, right = 0.0;
     bool bisected = false;
     int pass = 0;
@@ -171,7 +180,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
     for (;;) {
       ++pass;
       s = detail::density_sums(g, near, i, h, excl);
-      const double n_eff = vol_fac * h * h * h * s.rho;
+      const double n_eff = vol_fac * h * h * h * s.rho / m_ref;
       if (n_eff >= n_lo && n_eff <= n_hi) break;
       if (p.min_hsml > 0.0 && h <= p.min_hsml && n_eff > n_hi) {
         ++rep.n_at_floor;
@@ -226,6 +235,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
       // (a second call, so that the decoupled loop's code is that of the standard one)
       const DensityReport again = compute_density(store, finder, p, std::span<const std::size_t>(fallback));
       rep.n_decoupling_fallback += fallback.size();
+      rep.fallback = std::move(fallback);
       rep.total_passes += again.total_passes;
       rep.max_passes = std::max(rep.max_passes, again.max_passes);
     }
