@@ -296,12 +296,15 @@ def measure_run(run_dir, *, t_gyr: float = DEFAULT_TIME_GYR, label: str | None =
                      f"{snap.hubble:g}; using {hubble:g}")
     decoupling_on = param("DecouplingOn")
     alpha = param("DecouplingAlpha") if decoupling_on is None or decoupling_on != 0 else None
+    # eps_c only means something with feedback on (runs written before FeedbackOn existed have neither key)
+    feedback_on = param("FeedbackOn")
+    eps_c = param("FeedbackEpsilonC") if feedback_on is not None and feedback_on != 0 else None
     fr = snapshot_fractions(snap, hubble)
     counts = read_info_counts(run_dir / "info.txt") if (run_dir / "info.txt").is_file() else {}
     result = RunResult(
         run_dir=run_dir, label=label, snapshot=path, t_code=t_code, t_gyr=t_snap, hubble=hubble, units=snap.units,
         fractions=fr, n_gas_initial=counts.get("gas"), n_gas=_count(snap.gas), n_star=_count(snap.stars),
-        n_dark=_count(snap.dm), eps_c=param("FeedbackEpsilonC"), decoupling_alpha=alpha,
+        n_dark=_count(snap.dm), eps_c=eps_c, decoupling_alpha=alpha,
         paper=(paper or {}).get(label), notes=notes + fr.notes)
     sfr_path = run_dir / "sfr.txt"
     if sfr_path.is_file():

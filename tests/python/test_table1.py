@@ -102,7 +102,7 @@ def make_run(run_dir, times=(1.03,), *, sfr=True, used=None, **kw):
     snaps = [write_synthetic_snapshot(run_dir / f"snapshot_{i:03d}.hdf5", time=t, fields=hand_made_fields(**kw))
              for i, t in enumerate(times)]
     lines = used if used is not None else {"HubbleParam": "0.7", "DecouplingOn": "1", "DecouplingAlpha": "50",
-                                           "FeedbackEpsilonC": "0.5"}
+                                           "FeedbackOn": "1", "FeedbackEpsilonC": "0.5"}
     (run_dir / "parameters-usedvalues").write_text(
         "".join(f"{k:<36}{v}\n" for k, v in lines.items()) + "% OutputListFilename                  (empty)\n")
     (run_dir / "info.txt").write_text("# mpsph run: particles: 9000 gas 9000 halo; modules: gravity (tree) sph "
@@ -287,3 +287,10 @@ def test_bin_sfr_gives_the_mass_formed_per_bin_over_its_width():
     centres, rate = bin_sfr(t, sfr, 0.02)
     np.testing.assert_allclose(centres, [0.01, 0.03, 0.05, 0.07, 0.09])
     np.testing.assert_allclose(rate, np.full(5, 2.0 / 0.02), rtol=1e-12)
+
+
+def test_eps_c_is_shown_only_with_feedback_on(tmp_path):
+    # D12 writes FeedbackEpsilonC (its default) with FeedbackOn 0: no eps_c in the row.
+    make_run(tmp_path / "D12", used={"HubbleParam": "0.7", "FeedbackOn": "0", "FeedbackEpsilonC": "0.5"})
+    r = table1.measure_run(tmp_path / "D12", label="D12")
+    assert r.eps_c is None
