@@ -331,24 +331,25 @@ void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<con
   if (!decoupling_.on) return;
   ParticleStore& s = ws();
   auto& mode = s.get<std::uint8_t>(kDensityFallback);
-  std::vector<std::uint8_t> now(s.n_gas(), 0);
-  for (std::size_t i : rep.fallback) now[i] = 1;
+  std::vector<std::size_t> fallback = rep.fallback;  // (almost always empty)
+  std::sort(fallback.begin(), fallback.end());
   const auto& a = s.get<double>(sph::field::entropy);
   const auto& rho = s.get<double>(sph::field::density);
   const std::vector<double>* heated =
       s.has(feedback::kHeatedAtField) ? &s.get<double>(feedback::kHeatedAtField) : nullptr;
   for (std::size_t k = 0; k < w.size(); ++k) {
     const std::size_t i = w[k];
+    const std::uint8_t now = std::binary_search(fallback.begin(), fallback.end(), i) ? 1 : 0;
     if (!u_before.empty()) {
       const double ratio = rho[i] / rho_before[k];
       const bool jump = heated && std::isfinite((*heated)[i]) && (ratio > kDensityJump || ratio < 1.0 / kDensityJump);
-      if (now[i] != mode[i] || jump) {
+      if (now != mode[i] || jump) {
         density_jumps_held_ += s.mass()[i] * (sph::u_from_entropy(a[i], rho[i], sph_.gamma) - u_before[k]);
         hold_thermal_energy(s, i, sph::entropy_from_u(u_before[k], rho[i], sph_.gamma));
         ++density_mode_switches_;
       }
     }
-    mode[i] = now[i];
+    mode[i] = now;
   }
 }
 
