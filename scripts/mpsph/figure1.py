@@ -70,7 +70,7 @@ def average_profiles(profiles: list[Profiles]) -> Profiles:
                     cold_inside, gyr)
 
 
-def _kpc_to_code(snap: Snapshot, kpc: float) -> float:
+def kpc_to_code(snap: Snapshot, kpc: float) -> float:
     """h^-1 kpc in code lengths (the code length is h^-1 U_L)."""
     return kpc * c.KPC_CM / snap.units.length_cm
 
@@ -119,7 +119,7 @@ def snapshot_profiles(snap: Snapshot, *, edges_kpc=DEFAULT_EDGES_KPC, a_critical
     g = snap.gas
     if a_critical is None:
         a_critical = a_crit(mu=mu, units=snap.units, h=snap.hubble)
-    to_kpc = 1.0 / _kpc_to_code(snap, 1.0)
+    to_kpc = 1.0 / kpc_to_code(snap, 1.0)
     s = snap.stars
     has_stars = bool(s) and len(s.get("Coordinates", [])) > 0
     prof = profiles_from_arrays(

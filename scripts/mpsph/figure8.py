@@ -24,7 +24,7 @@ import numpy as np
 
 from . import constants as c
 from .analysis import a_crit, hot_cold_split
-from .figure1 import DISC_RADIUS_KPC, _kpc_to_code, disc_coordinates
+from .figure1 import DISC_RADIUS_KPC, kpc_to_code, disc_coordinates
 from .snapshot import Snapshot, load
 from .table1 import list_snapshots, nearest_snapshot
 
@@ -54,7 +54,7 @@ def outflow_velocities(snap: Snapshot, label: str = "", mu: float = c.MU_IONISED
     g, s = snap.gas, snap.stars
     if "PromotionCount" not in g:
         raise ValueError(f"{label or snap.files[0]}: no PromotionCount field (was FeedbackOn 1?)")
-    to_kpc = 1.0 / _kpc_to_code(snap, 1.0)
+    to_kpc = 1.0 / kpc_to_code(snap, 1.0)
     _, cold = hot_cold_split(g["Entropy"], a_crit(mu=mu, units=snap.units, h=snap.hubble))
     has_stars = bool(s) and len(s.get("Coordinates", [])) > 0
     pos = np.concatenate([g["Coordinates"], s["Coordinates"]]) if has_stars else g["Coordinates"]

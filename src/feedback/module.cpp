@@ -66,12 +66,12 @@ FeedbackModule::FeedbackModule(const ModuleSetup& s)
     : units_(s.units),
       eps_c_(s.params.get_double("FeedbackEpsilonC")),
       eps_r_(s.params.get_double("FeedbackEpsilonR")),
+      eps_h_(std::max(0.0, 1.0 - eps_c_ - eps_r_)),
       e_sn_(s.units.energy_from_erg(s.params.get_double("EnergyPerSN"))),
       courant_(s.params.get_double("CourantFac")),
       n_ngb_(int(std::lround(s.params.get_double("DesNumNgb")))) {
   // eps^m = eps / (eps_c + eps_h) (physics.md §7)
-  const double eps_h = std::max(0.0, 1.0 - eps_c_ - eps_r_);
-  metal_hot_ = eps_r_ < 1.0 ? eps_h / (eps_h + eps_c_) : 0.0;
+  metal_hot_ = eps_r_ < 1.0 ? eps_h_ / (eps_h_ + eps_c_) : 0.0;
   // The phase thresholds come from the star-formation thresholds (S06 §2.2.1).
   u_cold_max_ = s.units.gas_u(2.0 * s.params.get_double("StarFormationTemperatureThreshold"));
   rho_cold_min_ = 0.1 * s.params.get_double("StarFormationDensityThreshold") / s.units.density_to_cgs(1.0);
@@ -97,7 +97,7 @@ void FeedbackModule::on_store_changed(ParticleStore& store) {
 
 std::string FeedbackModule::summary() const {
   std::ostringstream o;
-  o << "feedback: eps_c = " << eps_c_ << ", eps_r = " << eps_r_ << ", eps_h = " << std::max(0.0, 1 - eps_c_ - eps_r_)
+  o << "feedback: eps_c = " << eps_c_ << ", eps_r = " << eps_r_ << ", eps_h = " << eps_h_
     << ", E_SN = " << e_sn_ << " (internal); cold phase u < " << u_cold_max_ << " and rho > " << rho_cold_min_ << "; "
     << n_ngb_ << " neighbours per phase, h_hot <= " << kHotCap << " h_cold; metals "
     << (metals_by_phase() ? "split as the energy" : "by one kernel over all gas (eps_r = 1)");
@@ -140,7 +140,7 @@ std::vector<Handover> FeedbackModule::take_reservoirs(ParticleStore& store, std:
     Handover h;
     h.gas_id = store.id()[i];
     h.pos = store.pos()[i];
-    h.energy = f >= 1.0 ? e : f * e;
+    h.energy = f * e;
     e -= h.energy;
     out.push_back(h);
   }
@@ -199,25 +199,24 @@ std::vector<LogColumn> FeedbackModule::energy_columns() const {
 
 std::vector<LogColumn> FeedbackModule::step_columns() const {
   const double erg = units_.energy_cgs() / units_.hubble;
-  auto col = [](const char* name, const char* unit, auto f) { return LogColumn{name, unit, f}; };
   return {
-      col("n_snii", "count", [this] { return n_snii_; }),
-      col("n_snia", "count", [this] { return n_snia_; }),
-      col("E_snii", "energy", [this] { return e_snii_; }),
-      col("E_snia", "energy", [this] { return e_snia_; }),
-      col("E_radiated", "energy", [this] { return radiated_; }),
-      col("E_hot", "energy", [this] { return hot_; }),
-      col("E_to_reservoirs", "energy", [this] { return to_reservoirs_; }),
-      col("E_lost_no_gas", "energy", [this] { return lost_; }),
-      col("E_promoted", "energy", [this] { return promoted_; }),
-      col("E_promotion_heating", "energy", [this] { return promotion_heating_; }),
-      col("E_noise", "energy", [this] { return noise_; }),
-      col("E_sf_passed", "energy", [this] { return sf_passed_; }),
-      col("E_sf_lost", "energy", [this] { return sf_lost_; }),
-      col("E_reservoir_total", "energy", [this] { return reservoir_total(); }),
-      col("promotions", "count", [this] { return promotions_; }),
-      col("promoted_mass", "mass", [this] { return promoted_mass_; }),
-      col("E_sn_erg", "erg", [this, erg] { return (e_snii_ + e_snia_) * erg; }),
+      {"n_snii", "count", [this] { return n_snii_; }},
+      {"n_snia", "count", [this] { return n_snia_; }},
+      {"E_snii", "energy", [this] { return e_snii_; }},
+      {"E_snia", "energy", [this] { return e_snia_; }},
+      {"E_radiated", "energy", [this] { return radiated_; }},
+      {"E_hot", "energy", [this] { return hot_; }},
+      {"E_to_reservoirs", "energy", [this] { return to_reservoirs_; }},
+      {"E_lost_no_gas", "energy", [this] { return lost_; }},
+      {"E_promoted", "energy", [this] { return promoted_; }},
+      {"E_promotion_heating", "energy", [this] { return promotion_heating_; }},
+      {"E_noise", "energy", [this] { return noise_; }},
+      {"E_sf_passed", "energy", [this] { return sf_passed_; }},
+      {"E_sf_lost", "energy", [this] { return sf_lost_; }},
+      {"E_reservoir_total", "energy", [this] { return reservoir_total(); }},
+      {"promotions", "count", [this] { return promotions_; }},
+      {"promoted_mass", "mass", [this] { return promoted_mass_; }},
+      {"E_sn_erg", "erg", [this, erg] { return (e_snii_ + e_snia_) * erg; }},
   };
 }
 

@@ -299,7 +299,7 @@ void Simulation::compute_density() {
     }
   }
   const sph::DensityReport rep = hydro_density(s, gas_tree_, sph_, ws_active_gas(), decoupling_, box_size_);
-  note_density_modes(rep, ws_active_gas(), u_predicted, rho_predicted);
+  hold_density_jumps(rep, ws_active_gas(), u_predicted, rho_predicted);
   // At start-up the entropy is only known after the density (start_up).
   if (running) {
     sph::update_thermodynamics(s, sph_, ws_active_gas());
@@ -326,7 +326,7 @@ void Simulation::compute_density() {
 // that no supernova touched stay at fixed A and booked in density_renewal:
 // holding them too would also drop their share of the prediction error,
 // which the integrator pays for, and break energy.txt's account of them.)
-void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
+void Simulation::hold_density_jumps(const sph::DensityReport& rep, std::span<const std::size_t> w,
                                     std::span<const double> u_before, std::span<const double> rho_before) {
   if (!decoupling_.on) return;
   ParticleStore& s = ws();
@@ -344,9 +344,9 @@ void Simulation::note_density_modes(const sph::DensityReport& rep, std::span<con
       const double ratio = rho[i] / rho_before[k];
       const bool jump = heated && std::isfinite((*heated)[i]) && (ratio > kDensityJump || ratio < 1.0 / kDensityJump);
       if (now != mode[i] || jump) {
-        density_jumps_held_ += s.mass()[i] * (sph::u_from_entropy(a[i], rho[i], sph_.gamma) - u_before[k]);
+        held_density_jump_energy_ += s.mass()[i] * (sph::u_from_entropy(a[i], rho[i], sph_.gamma) - u_before[k]);
         hold_thermal_energy(s, i, sph::entropy_from_u(u_before[k], rho[i], sph_.gamma));
-        ++density_mode_switches_;
+        ++held_density_jumps_;
       }
     }
     mode[i] = now;
@@ -572,10 +572,10 @@ void Simulation::end_segment() {
               std::to_string(wall_seconds() - wall_start_) + " s wall");
     for (const auto& m : modules_)
       for (const std::string& w : m->final_report()) log::warn(w);
-    if (const std::uint64_t n = comm_.sum(density_mode_switches_); n > 0)
+    if (const std::uint64_t n = comm_.sum(held_density_jumps_); n > 0)
       log::info("decoupling: " + std::to_string(n) +
                 " density jumps (a change of the decoupled neighbour set or of the fallback) kept the particle's u; at "
-                "fixed A they would have changed the thermal energy by " + std::to_string(comm_.sum(density_jumps_held_)) +
+                "fixed A they would have changed the thermal energy by " + std::to_string(comm_.sum(held_density_jump_energy_)) +
                 " (code units)");
     return;
   }

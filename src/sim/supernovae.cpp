@@ -232,8 +232,9 @@ void Simulation::supernovae() {
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   promote_and_reset(candidates);
   // Wake-ups after every deposit: each heated particle steps no further than
-  // its new sound speed allows (FeedbackModule::timestep_limit).
-  for (std::size_t i : touched) wake_heated(i);
+  // its new sound speed allows (FeedbackModule::timestep_limit; promoted and
+  // noise-reset particles were woken by promote_and_reset).
+  for (std::size_t i : heated) wake_heated(i);
 }
 
 void Simulation::deposit_metals(const KernelSet& k, const chemistry::Event& e, double fraction,
@@ -264,22 +265,22 @@ void Simulation::promote_and_reset(std::span<const std::size_t> candidates) {
   const auto& a = s.get<double>(sph::field::entropy);
   const auto& rho = s.get<double>(sph::field::density);
   const auto& hsml = s.get<double>(sph::field::hsml);
+  const double r_box = box_size_ > 0 ? 0.49 * box_size_ : std::numeric_limits<double>::infinity();
   struct Decision {
     std::size_t i;
     double a_new;  // promotion; < 0: noise reset
   };
-  std::vector<Decision> todo;
+  std::vector<Decision> decisions;
   for (std::size_t i : candidates) {
     if (!(feedback_->reservoir(i) > 0)) continue;
     const std::size_t w = distributed_ ? replica_.world_index(i) : i;
     if (!feedback_->is_cold(a[w], rho[w])) {
-      todo.push_back({i, -1.0});
+      decisions.push_back({i, -1.0});
       continue;
     }
     // Hot environment: neighbours decoupled from i, searched out to
     // kHotSearch h_i until kMinHot are found.
     feedback::HotEnvironment env;
-    const double r_box = box_size_ > 0 ? 0.49 * box_size_ : std::numeric_limits<double>::infinity();
     for (double r = hsml[w];; r = std::min(2.0 * r, feedback::FeedbackModule::kHotSearch * hsml[w])) {
       env = {};
       gas_tree_.for_each_in_sphere(s.pos()[w], std::min(r, r_box), [&](std::size_t j, const Vec3&, double) {
@@ -298,11 +299,11 @@ void Simulation::promote_and_reset(std::span<const std::size_t> candidates) {
     }
     const feedback::Promotion p = feedback::promotion_test(s.mass()[w], a[w], rho[w], feedback_->reservoir(i), env,
                                                            gamma, feedback::FeedbackModule::kMinHot);
-    if (p.promote) todo.push_back({i, p.a_new});
+    if (p.promote) decisions.push_back({i, p.a_new});
   }
   std::vector<std::size_t> promoted, noisy;
   std::vector<double> u_before, u_promoted;
-  for (const Decision& d : todo) {
+  for (const Decision& d : decisions) {
     const std::size_t i = d.i;
     const double m = store_.mass()[i], r = (*col_.density)[i], a_i = (*col_.entropy)[i];
     if (d.a_new < 0) {
@@ -329,7 +330,7 @@ void Simulation::promote_and_reset(std::span<const std::size_t> candidates) {
     feedback_->book_promotion_heating(store_.mass()[i] * sph::u_from_entropy((*col_.entropy)[i], (*col_.density)[i], gamma) -
                                       u_before[k]);
   }
-  for (const Decision& d : todo) wake_heated(d.i);
+  for (const Decision& d : decisions) wake_heated(d.i);
 }
 
 void Simulation::wake_heated(std::size_t i) {
@@ -389,7 +390,7 @@ void Simulation::renew_density(std::span<const std::size_t> local) {
   }
   ParticleStore& s = ws();
   // (the callers decide what the particles' energies do across the renewal)
-  note_density_modes(hydro_density(s, gas_tree_, sph_, w, decoupling_, box_size_), w, {}, {});
+  hold_density_jumps(hydro_density(s, gas_tree_, sph_, w, decoupling_, box_size_), w, {}, {});
   sph::update_thermodynamics(s, sph_, w);
   if (distributed_) {
     const auto t = timed(Area::communication);

@@ -29,13 +29,7 @@ namespace mpsph {
 namespace {
 
 using scene::kUnits;
-
 using scene::read_log;
-
-double nh_to_code_density(double n_h) {
-  return n_h * constants::proton_mass_g / constants::hydrogen_mass_fraction /
-         (kUnits.density_cgs() * kUnits.hubble * kUnits.hubble);
-}
 
 // ---------------------------------------------------------------- point explosion
 // A uniform lattice at n_H = 10, T = 1000 K (hot: T >= 2 T* with T* = 300 K)
@@ -135,7 +129,7 @@ ParticleStore slab_ics(io::SnapshotInfo& info) {
   ics::ICParticles ic;
   ic.box_size = 10.0;
   auto& g = ic.types[0];
-  const double rho_hot = nh_to_code_density(0.1);
+  const double rho_hot = scene::code_density(0.1);
   const double m = rho_hot * 1.0;
   auto add = [&](const std::array<double, 3>& x, double u) {
     g.pos.push_back(x);

@@ -30,13 +30,18 @@ struct Box {
   io::SnapshotInfo info;
   double rho = 0, u = 0;
 };
+// Code density (kUnits, h = 0.7) of gas with hydrogen number density n_h (cm^-3).
+inline double code_density(double n_h) {
+  const double rho_cgs = n_h * constants::proton_mass_g / constants::hydrogen_mass_fraction;
+  return rho_cgs / (kUnits.density_cgs() * kUnits.hubble * kUnits.hubble);
+}
+
 inline Box make_box(double n_h, double T, double side = 10.0, int n_per_side = 8) {
   Box b;
   ics::LatticeOptions opt;
   opt.n_per_side = n_per_side;
   opt.box = side;
-  const double rho_cgs = n_h * constants::proton_mass_g / constants::hydrogen_mass_fraction;
-  opt.density = rho_cgs / (kUnits.density_cgs() * kUnits.hubble * kUnits.hubble);
+  opt.density = code_density(n_h);
   b.rho = opt.density;
   b.u = kUnits.gas_u(T);
   opt.pressure = constants::gamma_minus_1 * opt.density * b.u;

@@ -133,7 +133,7 @@ class FeedbackModule final : public Module {
 
  private:
   Units units_;
-  double eps_c_, eps_r_, metal_hot_;
+  double eps_c_, eps_r_, eps_h_, metal_hot_;
   double e_sn_;              // code energy of one supernova
   double u_cold_max_;        // u(2 T*)
   double rho_cold_min_;      // 0.1 rho*

@@ -177,7 +177,7 @@ class Simulation final : private RunAccess {
   // density switched between the decoupled sum and the count-everyone
   // fallback, or jumped by more than kDensityJump from rho_before, get the
   // entropy that holds u_before (when given).
-  void note_density_modes(const sph::DensityReport& rep, std::span<const std::size_t> w,
+  void hold_density_jumps(const sph::DensityReport& rep, std::span<const std::size_t> w,
                           std::span<const double> u_before, std::span<const double> rho_before);
   static constexpr double kDensityJump = 10.0;
   void hold_thermal_energy(ParticleStore& s, std::size_t i, double a_new);
@@ -257,8 +257,8 @@ class Simulation final : private RunAccess {
   double radiated_ = 0.0;  // cumulative, this rank
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
   double density_renewal_ = 0.0;        // cumulative, this rank (Energies::density_renewal)
-  std::uint64_t density_mode_switches_ = 0;  // note_density_modes, this rank
-  double density_jumps_held_ = 0.0;          // ... the thermal energy they would have changed
+  std::uint64_t held_density_jumps_ = 0;  // hold_density_jumps, this rank
+  double held_density_jump_energy_ = 0.0;  // ... the thermal energy they would have changed
   std::array<double, kNumTypes> eps_type_{};  // Plummer-equivalent softening per type
   std::vector<double> eps_;    // ... per particle (on_store_changed)
   std::vector<double> hsoft_;  // spline support per particle (gravity::spline_support)

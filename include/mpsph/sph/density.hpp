@@ -10,11 +10,13 @@
 // self term, (4pi/3) H^3 m_i W(0, H) = (32/3) m_i, and end with no
 // neighbour; with m_i as its reference it keeps about DesNumNgb m_i/m_bar.
 // The constraint stays H_i^3 rho_i = constant between mass changes, which
-// is all the grad-h equations of motion need to conserve energy. Each pass is one neighbour sweep. A bracket
-// [L, R] is kept from the passes that fell short / overshot; Newton steps on
-// N(H) are used while they stay inside it (or, unbracketed, while N is within
-// half of the target), otherwise H grows/shrinks by 1.26 (unbracketed) or the
-// bracket is bisected in H^3. Bisection halves the bracket, so the iteration
+// is all the grad-h equations of motion need to conserve energy.
+//
+// Each pass is one neighbour sweep. A bracket [L, R] is kept from the passes
+// that fell short / overshot; Newton steps on N(H) are used while they stay
+// inside it (or, unbracketed, while N is within half of the target),
+// otherwise H grows/shrinks by 1.26 (unbracketed) or the bracket is bisected
+// in H^3. Bisection halves the bracket, so the iteration
 // always ends; a particle still unconverged after max_passes, one that finds
 // no neighbour at all, or one whose H runs away is an mpsph::Error.
 //
@@ -49,8 +51,7 @@ struct DensityReport {
   std::size_t n_bracket_collapsed = 0;  // accepted because the bracket shrank below 1e-3 L
   // Decoupled particles that found too few coupled neighbours and counted
   // all of them instead (kDecoupledGrowthLimit below).
-  std::size_t n_decoupling_fallback = 0;
-  std::vector<std::size_t> fallback;  // ... their indices
+  std::vector<std::size_t> fallback;
 };
 
 // A decoupled particle whose H would grow beyond this factor in one call
@@ -234,7 +235,6 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
     if (!fallback.empty()) {
       // (a second call, so that the decoupled loop's code is that of the standard one)
       const DensityReport again = compute_density(store, finder, p, std::span<const std::size_t>(fallback));
-      rep.n_decoupling_fallback += fallback.size();
       rep.fallback = std::move(fallback);
       rep.total_passes += again.total_passes;
       rep.max_passes = std::max(rep.max_passes, again.max_passes);
