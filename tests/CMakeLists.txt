@@ -68,6 +68,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi.cmake)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/restart/restart.cmake)
 
 # pytest, one ctest entry per file so failures are named.
 file(GLOB pytests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)

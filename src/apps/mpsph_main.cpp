@@ -18,6 +18,8 @@ namespace {
 
 const char* kUsage =
     "usage: mpsph run PARAMFILE      run the scene the parameter file describes\n"
+    "       mpsph run --restart PARAMFILE\n"
+    "                                continue the run from its newest checkpoint (OutputDir/restart/)\n"
     "       mpsph check PARAMFILE    validate the parameter file and its IC file, run nothing\n"
     "       mpsph params [--markdown] list every parameter with type, default and meaning\n"
     "       mpsph --version | --help\n"
@@ -43,11 +45,13 @@ int run(int argc, char** argv, const mpsph::Comm& comm) {
     }
     return 0;
   }
-  if ((cmd == "run" || cmd == "check") && argc == 3) {
+  const bool restart = cmd == "run" && argc == 4 && !std::strcmp(argv[2], "--restart");
+  if ((cmd == "run" || cmd == "check") && (argc == 3 || restart)) {
+    const char* file = argv[argc - 1];
     // Every rank parses the same file and finds the same problems: say them once.
     std::optional<mpsph::ParameterSet> parsed;
     try {
-      parsed = mpsph::ParameterSet::parse_file(argv[2], mpsph::sim::parameter_registry());
+      parsed = mpsph::ParameterSet::parse_file(file, mpsph::sim::parameter_registry());
     } catch (const mpsph::Error& e) {
       if (comm.root()) mpsph::log::rank_error(-1, e.what());
       return 2;
@@ -55,10 +59,11 @@ int run(int argc, char** argv, const mpsph::Comm& comm) {
     const mpsph::ParameterSet& params = *parsed;
     mpsph::sim::Simulation sim(params, comm);
     if (cmd == "check") {
-      mpsph::log::info("mpsph check: " + std::string(argv[2]) + " and its initial conditions are valid.");
+      mpsph::log::info("mpsph check: " + std::string(file) + " and its initial conditions are valid.");
       mpsph::log::info(sim.summary());
       return 0;
     }
+    if (restart) sim.resume();
     sim.run();
     return 0;
   }

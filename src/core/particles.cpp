@@ -1,5 +1,7 @@
 #include "mpsph/core/particles.hpp"
 
+#include "mpsph/core/archive.hpp"
+
 #include <algorithm>
 #include <numeric>
 
@@ -184,6 +186,42 @@ std::size_t ParticleStore::bytes_allocated() const {
   std::size_t b = 0;
   for (const auto& c : columns_) b += c->size() * c->bytes_per_entry();
   return b;
+}
+
+namespace {
+std::string column_descriptor(const ColumnBase& c) {
+  const char* fam = c.family() == Family::All ? "all" : c.family() == Family::Gas ? "gas" : "star";
+  return c.name() + " " + fam + " " + std::to_string(c.bytes_per_entry()) + "\n";
+}
+}  // namespace
+
+void ParticleStore::save(ArchiveWriter& a, const std::string& prefix) const {
+  a.put(prefix + "counts", count_);
+  std::string columns;
+  for (const auto& c : columns_) columns += column_descriptor(*c);
+  a.put_string(prefix + "columns", columns);
+  for (const auto& c : columns_) {
+    const auto b = c->raw();
+    a.put_bytes(prefix + "col/" + c->name(), b.data(), b.size());
+  }
+}
+
+void ParticleStore::load(const ArchiveReader& a, const std::string& prefix) {
+  std::string mine;
+  for (const auto& c : columns_) mine += column_descriptor(*c);
+  const std::string theirs = a.get_string(prefix + "columns");
+  if (mine != theirs)
+    throw a.error("the checkpoint's particle fields differ from this run's (were modules switched on or off?):\n"
+                  "  checkpoint: " + theirs + "  this run:   " + mine);
+  reset(a.get<std::array<std::size_t, kNumTypes>>(prefix + "counts"));
+  for (const auto& c : columns_) {
+    const auto from = a.bytes(prefix + "col/" + c->name());
+    const auto to = c->raw();
+    if (from.size() != to.size())
+      throw a.error("field " + c->name() + ": " + std::to_string(from.size()) + " bytes, expected " +
+                    std::to_string(to.size()));
+    std::copy(from.begin(), from.end(), to.begin());
+  }
 }
 
 }  // namespace mpsph

@@ -66,6 +66,26 @@ LogFile::LogFile(const std::filesystem::path& path, const std::string& header, b
   std::fflush(f_.get());
 }
 
+LogFile LogFile::resume(const std::filesystem::path& path, std::uint64_t bytes, bool enabled) {
+  LogFile log;
+  if (!enabled) return log;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size < bytes)
+    throw Error(path.string() + ": the log is shorter than when the checkpoint was written (" +
+                (ec ? ec.message() : std::to_string(size) + " < " + std::to_string(bytes) + " bytes") + ")");
+  std::filesystem::resize_file(path, bytes);
+  log.f_.reset(std::fopen(path.string().c_str(), "a"));
+  if (!log.f_) throw Error(path.string() + ": cannot reopen log file");
+  return log;
+}
+
+std::uint64_t LogFile::bytes() const {
+  if (!f_) return 0;
+  const long pos = std::ftell(f_.get());
+  return pos < 0 ? 0 : std::uint64_t(pos);
+}
+
 void LogFile::line(const std::string& text) {
   if (!f_) return;
   std::fputs(text.c_str(), f_.get());

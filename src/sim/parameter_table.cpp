@@ -26,6 +26,12 @@ void declare_simulation_parameters(ParameterRegistry& r) {
   r.add(dbl("TimeBetSnapshot", std::string("0"), 0, kInf, "code time", "interval between snapshots (0: only first and last)", "files"));
   r.add(integer("ProgressEvery", "1", 1, 1e9, "print a progress line every this many steps", "files"));
   r.add(dbl("TimeBetStatistics", std::string("0"), 0, kInf, "code time", "interval of energy.txt lines (0: at snapshots only)", "files"));
+  // --- checkpoints and run control (docs/restarts.md)
+  r.add(text("RestartFile", P::String, std::string("restart"), "checkpoint file name prefix, in OutputDir/restart/", "restart"));
+  r.add(dbl("CpuTimeBetRestartFile", std::string("3600"), 0, kInf, "s", "wall seconds between checkpoints (0: none on a timer)", "restart"));
+  r.add(dbl("TimeLimitCPU", std::string("0"), 0, kInf, "s", "wall-time limit of the job: checkpoint and stop before it (0: none)", "restart"));
+  r.add(flag("ResubmitOn", "0", "after stopping at TimeLimitCPU, run ResubmitCommand", "restart"));
+  r.add(text("ResubmitCommand", P::String, std::string(""), "shell command that resubmits the job (e.g. sbatch job.sh)", "restart"));
   // --- time integration
   r.add(dbl("TimeBegin", std::string("0"), 0, kInf, "code time", "start time", "time"));
   r.add(dbl("TimeMax", std::nullopt, 0, kInf, "code time", "end time", "time"));

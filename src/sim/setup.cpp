@@ -19,6 +19,7 @@ namespace mpsph::sim {
 
 Simulation::Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules)
     : params_(params), comm_(comm) {
+  job_start_wall_ = last_checkpoint_wall_ = wall_seconds();
   distributed_ = comm_.size() > 1;
   read_parameters();
   read_initial_conditions();
@@ -93,6 +94,13 @@ void Simulation::read_parameters() {
   limiter_on_ = p.get_bool("TimestepLimiter");
   max_steps_ = std::uint64_t(p.get_int("MaxSteps"));
   progress_every_ = p.get_int("ProgressEvery");
+  checkpoint_every_ = p.get_double("CpuTimeBetRestartFile");
+  time_limit_ = p.get_double("TimeLimitCPU");
+  resubmit_ = p.get_bool("ResubmitOn");
+  if (resubmit_ && p.get_string("ResubmitCommand").empty())
+    throw Error(p.where("ResubmitOn") + ": needs ResubmitCommand (the shell command that submits the next job)");
+  if (p.get_string("RestartFile").find('/') != std::string::npos)
+    throw Error(p.where("RestartFile") + ": a file name prefix without '/' (checkpoints go to OutputDir/restart/)");
   imbalance_tolerance_ = p.get_double("DomainImbalanceTolerance");
 
   // Segment boundaries: every snapshot time and every statistics time.

@@ -21,6 +21,7 @@ bool Simulation::step() {
     start_up();
     return !finished_;
   }
+  const double step_wall = wall_seconds();
   // 1. Time: the next tick at which some particle's step ends; drift there.
   drift_to(next_sync_tick());
   find_active();
@@ -52,6 +53,9 @@ bool Simulation::step() {
     log::info("stopping after MaxSteps = " + std::to_string(max_steps_) + " steps at t = " + std::to_string(time()));
     finished_ = true;
   }
+  // 10. Checkpoints: on a timer, before the job's time limit, on a stop
+  // file, at MaxSteps (checkpoint.cpp).
+  run_control(wall_seconds() - step_wall);
   return !finished_;
 }
 
@@ -85,14 +89,7 @@ void Simulation::start_up() {
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
   for (const auto& m : modules_) info_log_.line("# " + m->summary());
   energy_log_ = LogFile(out_dir_ / "energy.txt", energy_header(), comm_.root());
-  // Per-step logs (sfr.txt, feedback.txt): the columns of every module that names the file.
-  for (const auto& m : modules_) {
-    const std::vector<LogColumn> cols = m->step_columns();
-    if (cols.empty()) continue;
-    auto it = std::find_if(step_logs_.begin(), step_logs_.end(), [&](const StepLog& l) { return l.file == m->step_log(); });
-    if (it == step_logs_.end()) it = step_logs_.insert(step_logs_.end(), StepLog{m->step_log(), {}, {}});
-    it->columns.insert(it->columns.end(), cols.begin(), cols.end());
-  }
+  collect_step_logs();
   for (StepLog& l : step_logs_) {
     std::string names = "# time", units = "# units: time=code_time";
     for (const LogColumn& c : l.columns) {
@@ -158,6 +155,17 @@ void Simulation::start_up() {
   write_energy_line();
   new_timesteps();
   kick_half(true);
+}
+
+// Per-step logs (sfr.txt, feedback.txt): the columns of every module that names the file.
+void Simulation::collect_step_logs() {
+  for (const auto& m : modules_) {
+    const std::vector<LogColumn> cols = m->step_columns();
+    if (cols.empty()) continue;
+    auto it = std::find_if(step_logs_.begin(), step_logs_.end(), [&](const StepLog& l) { return l.file == m->step_log(); });
+    if (it == step_logs_.end()) it = step_logs_.insert(step_logs_.end(), StepLog{m->step_log(), {}, {}});
+    it->columns.insert(it->columns.end(), cols.begin(), cols.end());
+  }
 }
 
 void Simulation::drift_to(time::Tick ti) {

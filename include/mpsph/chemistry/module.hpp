@@ -21,6 +21,7 @@
 
 #include "mpsph/chemistry/species.hpp"
 #include "mpsph/chemistry/yields.hpp"
+#include "mpsph/core/archive.hpp"
 #include "mpsph/core/module.hpp"
 
 namespace mpsph::chemistry {
@@ -62,6 +63,8 @@ class ChemistryModule final : public Module {
   std::vector<LogColumn> energy_columns() const override;
   std::vector<LogColumn> step_columns() const override;
   void on_store_changed(ParticleStore& store) override;
+  void save_state(ArchiveWriter& a, const std::string& prefix) const override { each_state(*this, ArchiveSave{a, prefix}); }
+  void load_state(const ArchiveReader& a, const std::string& prefix) override { each_state(*this, ArchiveLoad{a, prefix}); }
 
   const Yields& yields() const { return yields_; }
   // Net mass produced per species on this rank so far (ejecta minus what the stars were made of).
@@ -72,6 +75,16 @@ class ChemistryModule final : public Module {
   int neighbours() const { return n_ngb_; }
 
  private:
+  // The running totals and clocks a checkpoint carries (columns travel with the store).
+  template <class Self, class F>
+  static void each_state(Self& m, F&& f) {
+    f("time", m.time_);
+    f("snii_step", m.snii_step_);
+    f("snia_step", m.snia_step_);
+    f("energy_step", m.energy_step_);
+    f("energy_total", m.energy_total_);
+    f("produced", m.produced_);
+  }
   Composition gas_composition(std::size_t i) const;  // mass fractions
   void set_gas_composition(std::size_t i, const Composition& x);
 

@@ -29,6 +29,9 @@
 
 namespace mpsph {
 
+class ArchiveWriter;
+class ArchiveReader;
+
 // One column of energy.txt: `value` gives this rank's share (the Simulation
 // sums it over ranks), usually a cumulative energy the module booked.
 struct LogColumn {
@@ -96,6 +99,12 @@ class Module {
   virtual void on_store_changed(ParticleStore&) {}
   // Once, when the run ends: counters and warnings for the log.
   virtual std::vector<std::string> final_report() const { return {}; }
+  // Checkpoints: the module's running totals and clocks under `prefix` (its
+  // particle columns travel with the store). A module that keeps state
+  // between steps outside its columns must save all of it, so that a
+  // resumed run continues bit for bit.
+  virtual void save_state(ArchiveWriter&, const std::string& /*prefix*/) const {}
+  virtual void load_state(const ArchiveReader&, const std::string& /*prefix*/) {}
 };
 
 // A module kind: what exists before any Simulation. `declare` adds the

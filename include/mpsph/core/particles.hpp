@@ -45,6 +45,9 @@ class ColumnBase {
   virtual void gather(std::span<const std::size_t> order) = 0;
   virtual void pack(std::size_t i, std::byte* out) const = 0;
   virtual void unpack(std::size_t i, const std::byte* in) = 0;
+  // The column's entries as bytes (checkpoints).
+  virtual std::span<const std::byte> raw() const = 0;
+  virtual std::span<std::byte> raw() = 0;
 
  private:
   std::string name_;
@@ -72,7 +75,12 @@ class Column final : public ColumnBase {
   void unpack(std::size_t i, const std::byte* in) override {
     std::copy(in, in + sizeof(T), reinterpret_cast<std::byte*>(&data[i]));
   }
+  std::span<const std::byte> raw() const override { return std::as_bytes(std::span(data)); }
+  std::span<std::byte> raw() override { return std::as_writable_bytes(std::span(data)); }
 };
+
+class ArchiveWriter;
+class ArchiveReader;
 
 class ParticleStore {
  public:
@@ -137,6 +145,12 @@ class ParticleStore {
   void append_packed(std::span<const int> types, const std::byte* in);
 
   std::size_t bytes_allocated() const;
+
+  // Every column, bit for bit, under `prefix` (checkpoints). load() needs
+  // the same set of columns (name, family, entry size) as the archive holds
+  // and throws mpsph::Error naming the first difference.
+  void save(ArchiveWriter& a, const std::string& prefix) const;
+  void load(const ArchiveReader& a, const std::string& prefix);
 
  private:
   ColumnBase* find(std::string_view name) const;

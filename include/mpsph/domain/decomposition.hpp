@@ -7,11 +7,17 @@
 
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "mpsph/core/comm.hpp"
 #include "mpsph/core/particles.hpp"
 #include "mpsph/domain/peano.hpp"
+
+namespace mpsph {
+class ArchiveWriter;
+class ArchiveReader;
+}  // namespace mpsph
 
 namespace mpsph::domain {
 
@@ -33,6 +39,10 @@ class Decomposition {
   // Key range [start, end) of each leaf and its rank, in curve order.
   const std::vector<PHKey>& leaf_start() const { return leaf_start_; }
   const std::vector<int>& leaf_rank() const { return leaf_rank_; }
+
+  // Checkpoints: the cube and the leaves, under `prefix`.
+  void save(ArchiveWriter& a, const std::string& prefix) const;
+  void load(const ArchiveReader& a, const std::string& prefix);
 
  private:
   BoundingCube cube_;

@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "mpsph/core/archive.hpp"
 #include "mpsph/core/module.hpp"
 
 namespace mpsph::feedback {
@@ -125,6 +126,8 @@ class FeedbackModule final : public Module {
   std::vector<LogColumn> step_columns() const override;
   std::string step_log() const override { return "feedback.txt"; }
   void on_store_changed(ParticleStore& store) override;
+  void save_state(ArchiveWriter& a, const std::string& prefix) const override { each_state(*this, ArchiveSave{a, prefix}); }
+  void load_state(const ArchiveReader& a, const std::string& prefix) override { each_state(*this, ArchiveLoad{a, prefix}); }
   std::vector<std::string> final_report() const override;
 
   // The energy the module has put into the gas's thermal energy so far
@@ -132,6 +135,27 @@ class FeedbackModule final : public Module {
   double injected() const { return hot_ + promotion_heating_ + noise_; }
 
  private:
+  // The running totals and clocks a checkpoint carries (columns travel with the store).
+  template <class Self, class F>
+  static void each_state(Self& m, F&& f) {
+    f("time", m.time_);
+    f("previous_snapshot", m.previous_snapshot_);
+    f("n_snii", m.n_snii_);
+    f("n_snia", m.n_snia_);
+    f("e_snii", m.e_snii_);
+    f("e_snia", m.e_snia_);
+    f("radiated", m.radiated_);
+    f("hot", m.hot_);
+    f("to_reservoirs", m.to_reservoirs_);
+    f("lost", m.lost_);
+    f("promoted", m.promoted_);
+    f("promotion_heating", m.promotion_heating_);
+    f("noise", m.noise_);
+    f("sf_passed", m.sf_passed_);
+    f("sf_lost", m.sf_lost_);
+    f("promotions", m.promotions_);
+    f("promoted_mass", m.promoted_mass_);
+  }
   Units units_;
   double eps_c_, eps_r_, eps_h_, metal_hot_;
   double e_sn_;              // code energy of one supernova

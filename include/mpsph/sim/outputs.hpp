@@ -2,6 +2,7 @@
 // When snapshots are due, and the log files of a run (info.txt, energy.txt,
 // timings.txt) in the output folder.
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -37,7 +38,13 @@ class LogFile {
  public:
   LogFile() = default;
   LogFile(const std::filesystem::path& path, const std::string& header, bool enabled);
+  // A resumed run's log: cut back to `bytes` (what was written when the
+  // checkpoint was taken, so lines of the interrupted run after it go) and
+  // appended to from there.
+  static LogFile resume(const std::filesystem::path& path, std::uint64_t bytes, bool enabled);
   void line(const std::string& text);
+  // Bytes in the file so far (0 on ranks that do not write).
+  std::uint64_t bytes() const;
   explicit operator bool() const { return f_ != nullptr; }
 
  private:

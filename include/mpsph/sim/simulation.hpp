@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mpsph/core/archive.hpp"
 #include "mpsph/core/comm.hpp"
 #include "mpsph/core/module.hpp"
 #include "mpsph/core/params.hpp"
@@ -104,6 +105,15 @@ class Simulation final : private RunAccess {
   // are synchronised (at segment ends: after each snapshot/statistics time).
   Energies energies();
   bool synchronised() const { return ti_now_ == 0 || ti_now_ == time::kSpan; }
+  // Continues from the newest complete checkpoint in OutputDir/restart/
+  // instead of starting at TimeBegin (mpsph run --restart); call before
+  // run(). Throws mpsph::Error naming the file and what disagrees: no
+  // checkpoint, another rank count, another build, changed parameters
+  // other than resumable_parameters(), a truncated or corrupted file.
+  void resume();
+  // Writes a checkpoint of the state between two steps (docs/restarts.md).
+  void write_checkpoint(const std::string& why);
+  static const std::vector<std::string>& resumable_parameters();
   // The enabled modules, in catalogue order.
   const std::vector<std::unique_ptr<Module>>& modules() const { return modules_; }
 
@@ -131,6 +141,7 @@ class Simulation final : private RunAccess {
   void create_modules(const ModuleCatalog& catalog);
   // the step's pieces (step.cpp)
   void start_up();
+  void collect_step_logs();
   void close_active_steps();
   void drift_to(time::Tick ti);
   void decompose_if_needed();
@@ -186,6 +197,33 @@ class Simulation final : private RunAccess {
   std::optional<std::size_t> owned(std::size_t w) const;
   void apply_timestep_limiter();
   void end_segment();
+  // checkpoint.cpp: checkpoint and stop after a step when due
+  void run_control(double step_wall);
+  void check_resumed_parameters(const ArchiveReader& a) const;
+  std::filesystem::path checkpoint_dir() const;
+  std::filesystem::path checkpoint_file(std::uint64_t generation, int rank) const;
+  std::string latest_name() const;
+  std::vector<std::pair<std::string, LogFile*>> logs();  // every log of the run, by file name
+  // The state between steps outside the store, trees and modules, listed
+  // once for saving and loading.
+  template <class Self, class F>
+  static void each_state(Self& s, F&& f) {
+    f("active_since_build", s.active_since_build_);
+    f("trees_built", s.trees_built_);
+    f("radiated", s.radiated_);
+    f("decoupling_unbalanced", s.decoupling_unbalanced_);
+    f("density_renewal", s.density_renewal_);
+    f("held_density_jumps", s.held_density_jumps_);
+    f("held_density_jump_energy", s.held_density_jump_energy_);
+    f("moved", s.moved_);
+    f("imbalance", s.imbalance_);
+    f("redecomposed", s.redecomposed_);
+    f("segment", s.segment_);
+    f("ti_now", s.ti_now_);
+    f("steps", s.steps_);
+    f("woken", s.n_woken_);
+    f("snapshot_number", s.snapshot_number_);
+  }
   void check_finite();
   // outputs (output_step.cpp)
   void write_snapshot(const std::string& name);
@@ -309,6 +347,12 @@ class Simulation final : private RunAccess {
   int snapshot_number_ = 0;
   double wall_start_ = 0.0;
   long progress_every_ = 1;
+  // run control (checkpoint.cpp)
+  double checkpoint_every_ = 0.0, time_limit_ = 0.0;  // CpuTimeBetRestartFile, TimeLimitCPU (s)
+  bool resubmit_ = false;
+  double job_start_wall_ = 0.0, last_checkpoint_wall_ = 0.0;
+  double longest_step_wall_ = 0.0, checkpoint_seconds_ = 0.0;
+  std::uint64_t checkpoint_generation_ = 0;
 
   LogFile energy_log_, timings_log_, info_log_;
   struct StepLog {

@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "mpsph/core/archive.hpp"
 #include "mpsph/core/module.hpp"
 
 namespace mpsph::starform {
@@ -45,6 +46,8 @@ class StarFormationModule final : public Module {
   std::string summary() const override;
   void prepare_output(ParticleStore& store) override;
   void on_store_changed(ParticleStore& store) override;
+  void save_state(ArchiveWriter& a, const std::string& prefix) const override { each_state(*this, ArchiveSave{a, prefix}); }
+  void load_state(const ArchiveReader& a, const std::string& prefix) override { each_state(*this, ArchiveLoad{a, prefix}); }
   std::vector<LogColumn> step_columns() const override;
 
   // c rho / tau_dyn per unit mass if gas particle i may form stars now, else 0.
@@ -54,6 +57,16 @@ class StarFormationModule final : public Module {
   double u_threshold() const { return u_star_; }
 
  private:
+  // The running totals and clocks a checkpoint carries (columns travel with the store).
+  template <class Self, class F>
+  static void each_state(Self& m, F&& f) {
+    f("formed_step", m.formed_step_);
+    f("formed_total", m.formed_total_);
+    f("step_dt", m.step_dt_);
+    f("last_time", m.last_time_);
+    f("spawned_step", m.spawned_step_);
+    f("spawned_total", m.spawned_total_);
+  }
   const Units units_;
   double rho_star_, u_star_;  // internal units
   double efficiency_;

@@ -36,6 +36,11 @@
 #include "mpsph/core/particles.hpp"
 #include "mpsph/domain/peano.hpp"
 
+namespace mpsph {
+class ArchiveWriter;
+class ArchiveReader;
+}  // namespace mpsph
+
 namespace mpsph::tree {
 
 struct Node {
@@ -140,6 +145,11 @@ class Tree {
   const std::vector<double>& sorted_mass() const { return mass_; }
   const std::vector<double>& sorted_hsoft() const { return hsoft_; }
   const std::vector<double>& sorted_h() const { return h_; }
+
+  // The whole tree under `prefix` (checkpoints): a run resumed with the
+  // loaded tree refits it exactly as the uninterrupted run would have.
+  void save(ArchiveWriter& a, const std::string& prefix) const;
+  void load(const ArchiveReader& a, const std::string& prefix);
 
  private:
   std::uint32_t build_node(std::uint32_t first, std::uint32_t count, int level, int bucket);
