@@ -132,6 +132,7 @@ void Simulation::write_checkpoint(const std::string& why) {
 }
 
 void Simulation::resume() {
+  const double t_read = wall_seconds();
   const auto dir = checkpoint_dir();
   const auto latest_path = dir / latest_name();
   if (!std::filesystem::exists(latest_path))
@@ -192,8 +193,10 @@ void Simulation::resume() {
   info_log_.line("# resumed from " + a.path().filename().string() + " at step " + std::to_string(steps_) + ", t = " +
                  std::to_string(time()));
   log::info("mpsph: " + summary());
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " (read and set up in %.2f s)", wall_seconds() - t_read);
   log::info("resumed from " + a.path().string() + " at step " + std::to_string(steps_) + ", t = " +
-            std::to_string(time()));
+            std::to_string(time()) + buf);
 }
 
 void Simulation::check_resumed_parameters(const ArchiveReader& a) const {

@@ -84,6 +84,9 @@ void Simulation::start_up() {
   if (comm_.root()) {
     std::filesystem::create_directories(out_dir_);
     params_.write_used_values(out_dir_ / "parameters-usedvalues");
+    // A fresh start owns the folder: an earlier run's checkpoints must not
+    // be resumed into this one.
+    std::filesystem::remove_all(checkpoint_dir());
   }
   comm_.barrier();  // the folder exists before any rank writes into it
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
