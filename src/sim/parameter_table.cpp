@@ -31,7 +31,7 @@ void declare_simulation_parameters(ParameterRegistry& r) {
   r.add(dbl("CpuTimeBetRestartFile", std::string("3600"), 0, kInf, "s", "wall seconds between checkpoints (0: none on a timer)", "restart"));
   r.add(dbl("TimeLimitCPU", std::string("0"), 0, kInf, "s", "wall-time limit of the job: checkpoint and stop before it (0: none)", "restart"));
   r.add(flag("ResubmitOn", "0", "after stopping at TimeLimitCPU, run ResubmitCommand", "restart"));
-  r.add(text("ResubmitCommand", P::String, std::string(""), "shell command that resubmits the job (e.g. sbatch job.sh)", "restart"));
+  r.add(text("ResubmitCommand", P::String, std::string(""), "script that resubmits the job (one word, e.g. ./resubmit.sh holding: sbatch job.sh)", "restart"));
   // --- time integration
   r.add(dbl("TimeBegin", std::string("0"), 0, kInf, "code time", "start time", "time"));
   r.add(dbl("TimeMax", std::nullopt, 0, kInf, "code time", "end time", "time"));

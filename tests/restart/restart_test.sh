@@ -92,8 +92,8 @@ case $case_name in
     cmp full/sfr.txt part/sfr.txt
     ;;
 
-  # Checkpoints on a timer every step, a stop file, and the run still equals
-  # the one that never wrote a checkpoint.
+  # Checkpoints on a timer every step, a stop file, the job's time limit, and
+  # the run still equals the one that never wrote a checkpoint.
   timer_and_stop_file)
     "$mpsph_ic" collapse --ngas 1000 --output ic.hdf5 > /dev/null
     mapfile -t extra < <(scene_lines adiabatic)
@@ -112,6 +112,17 @@ case $case_name in
     [ ! -e stop/stop ]
     run stop2.log run --restart stop.param
     same full stop
+    # The job's time limit: a checkpoint and a clean stop before it, then the
+    # resubmit command; the resumed run (limit lifted) is bit-identical.
+    printf '#!/bin/sh\ntouch resubmitted\n' > resubmit.sh && chmod +x resubmit.sh
+    param lim.param lim "${common[@]}" "${extra[@]}" "TimeLimitCPU 0.3" "ResubmitOn 1" "ResubmitCommand ./resubmit.sh"
+    run lim1.log run lim.param
+    grep -q "TimeLimitCPU: stopped after step" lim1.log
+    [ -e resubmitted ] || { echo "ResubmitCommand did not run"; exit 1; }
+    grep "TimeLimitCPU: stopped" lim1.log
+    param lim.param lim "${common[@]}" "${extra[@]}" "TimeLimitCPU 0" "ResubmitOn 1" "ResubmitCommand ./resubmit.sh"
+    run lim2.log run --restart lim.param
+    same full lim
     ;;
 
   # A kill between writing and renaming keeps the previous checkpoint;
