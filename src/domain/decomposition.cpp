@@ -114,16 +114,10 @@ double cost_imbalance(std::span<const double> cost, const Comm& comm) {
   return total > 0.0 ? most / (total / double(comm.size())) : 1.0;
 }
 
-void Decomposition::save(ArchiveWriter& a, const std::string& p) const {
-  a.put(p + "cube", cube_);
-  a.put_vector(p + "leaf_start", leaf_start_);
-  a.put_vector(p + "leaf_rank", leaf_rank_);
-}
+void Decomposition::save(ArchiveWriter& a, const std::string& p) const { each_state(*this, ArchiveSave{a, p}); }
 
 void Decomposition::load(const ArchiveReader& a, const std::string& p) {
-  cube_ = a.get<BoundingCube>(p + "cube");
-  leaf_start_ = a.get_vector<PHKey>(p + "leaf_start");
-  leaf_rank_ = a.get_vector<int>(p + "leaf_rank");
+  each_state(*this, ArchiveLoad{a, p});
   if (leaf_start_.size() != leaf_rank_.size()) throw a.error(p + ": inconsistent domain decomposition");
 }
 

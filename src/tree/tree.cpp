@@ -297,35 +297,11 @@ void Tree::refit(std::span<const Vec3> pos, std::span<const double> h) {
   if (!quad_.empty()) compute_quadrupoles();
 }
 
-void Tree::save(ArchiveWriter& a, const std::string& p) const {
-  a.put(p + "cube", cube_);
-  a.put(p + "box", box_);
-  a.put(p + "n_gas", n_gas_);
-  a.put_vector(p + "nodes", nodes_);
-  a.put_vector(p + "cell_side", cell_side_);
-  a.put_vector(p + "quadrupoles", quad_);
-  a.put_vector(p + "order", order_);
-  a.put_vector(p + "rank", rank_);
-  a.put_vector(p + "pos", pos_);
-  a.put_vector(p + "mass", mass_);
-  a.put_vector(p + "hsoft", hsoft_);
-  a.put_vector(p + "h", h_);
-}
+void Tree::save(ArchiveWriter& a, const std::string& p) const { each_state(*this, ArchiveSave{a, p}); }
 
 void Tree::load(const ArchiveReader& a, const std::string& p) {
-  cube_ = a.get<domain::BoundingCube>(p + "cube");
-  box_ = a.get<double>(p + "box");
+  each_state(*this, ArchiveLoad{a, p});
   half_box_ = 0.5 * box_;
-  n_gas_ = a.get<std::size_t>(p + "n_gas");
-  nodes_ = a.get_vector<Node>(p + "nodes");
-  cell_side_ = a.get_vector<double>(p + "cell_side");
-  quad_ = a.get_vector<Quadrupole>(p + "quadrupoles");
-  order_ = a.get_vector<std::uint32_t>(p + "order");
-  rank_ = a.get_vector<std::uint32_t>(p + "rank");
-  pos_ = a.get_vector<Vec3>(p + "pos");
-  mass_ = a.get_vector<double>(p + "mass");
-  hsoft_ = a.get_vector<double>(p + "hsoft");
-  h_ = a.get_vector<double>(p + "h");
   if (cell_side_.size() != nodes_.size() || order_.size() != pos_.size())
     throw a.error(p + ": inconsistent tree arrays");
 }

@@ -109,6 +109,10 @@ struct ArchiveSave {
   void operator()(const char* name, const T& v) const {
     a.put(prefix + name, v);
   }
+  template <class T>
+  void operator()(const char* name, const std::vector<T>& v) const {
+    a.put_vector(prefix + name, v);
+  }
 };
 struct ArchiveLoad {
   const ArchiveReader& a;
@@ -116,6 +120,10 @@ struct ArchiveLoad {
   template <class T>
   void operator()(const char* name, T& v) const {
     v = a.get<T>(prefix + name);
+  }
+  template <class T>
+  void operator()(const char* name, std::vector<T>& v) const {
+    v = a.get_vector<T>(prefix + name);
   }
 };
 

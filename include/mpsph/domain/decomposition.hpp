@@ -45,6 +45,13 @@ class Decomposition {
   void load(const ArchiveReader& a, const std::string& prefix);
 
  private:
+  template <class Self, class F>
+  static void each_state(Self& d, F&& f) {
+    f("cube", d.cube_);
+    f("leaf_start", d.leaf_start_);
+    f("leaf_rank", d.leaf_rank_);
+  }
+
   BoundingCube cube_;
   std::vector<PHKey> leaf_start_;
   std::vector<int> leaf_rank_;

@@ -191,6 +191,23 @@ class Tree {
   template <class NodeR2, class Visit>
   void walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const;
 
+  // What a checkpoint holds (the build's scratch, keys_ and ext_*, is not needed).
+  template <class Self, class F>
+  static void each_state(Self& t, F&& f) {
+    f("cube", t.cube_);
+    f("box", t.box_);
+    f("n_gas", t.n_gas_);
+    f("nodes", t.nodes_);
+    f("cell_side", t.cell_side_);
+    f("quadrupoles", t.quad_);
+    f("order", t.order_);
+    f("rank", t.rank_);
+    f("pos", t.pos_);
+    f("mass", t.mass_);
+    f("hsoft", t.hsoft_);
+    f("h", t.h_);
+  }
+
   domain::BoundingCube cube_;
   double box_ = 0.0, half_box_ = 0.0;
   std::size_t n_gas_ = 0;
