@@ -190,6 +190,7 @@ void Simulation::resume() {
   started_ = true;
   checkpoint_generation_ = generation;
   wall_start_ = last_checkpoint_wall_ = wall_seconds();
+  progress_time0_ = time();
   info_log_.line("# resumed from " + a.path().filename().string() + " at step " + std::to_string(steps_) + ", t = " +
                  std::to_string(time()));
   log::info("mpsph: " + summary());

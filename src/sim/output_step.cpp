@@ -188,7 +188,9 @@ void Simulation::write_progress_line() {
   for (std::size_t i : active_) dt_min = std::min(dt_min, dt_of(i));
   dt_min = comm_.min(dt_min);
   const double wall = wall_seconds() - wall_start_;
-  const double t0 = sync_times_.front(), t1 = sync_times_.back();
+  // (progress since the start of this process: a resumed run's ETA comes
+  // from its own rate)
+  const double t0 = progress_time0_, t1 = sync_times_.back();
   const double done = (time() - t0) / (t1 - t0);
   const double eta = done > 0 ? wall * (1 - done) / done : 0;
   char buf[256];

@@ -78,6 +78,7 @@ void Simulation::close_active_steps() {
 void Simulation::start_up() {
   started_ = true;
   wall_start_ = wall_seconds();
+  progress_time0_ = sync_times_.front();
   segment_ = 1;
   seg_ = {sync_times_[0], sync_times_[1]};
   ti_now_ = 0;

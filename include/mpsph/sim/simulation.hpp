@@ -346,6 +346,7 @@ class Simulation final : private RunAccess {
   bool started_ = false, finished_ = false;
   int snapshot_number_ = 0;
   double wall_start_ = 0.0;
+  double progress_time0_ = 0.0;  // code time at wall_start_ (the ETA's origin)
   long progress_every_ = 1;
   // run control (checkpoint.cpp)
   double checkpoint_every_ = 0.0, time_limit_ = 0.0;  // CpuTimeBetRestartFile, TimeLimitCPU (s)
