@@ -61,7 +61,7 @@ HEADER_ATTRS = {
     "Git_date": ("string", ()),
     "SnapshotSpecVersion": ("string", ()),
 }
-HEADER_OPTIONAL = {"Flag_DoublePrecision": ("int32", ())}
+HEADER_OPTIONAL = {"Flag_DoublePrecision": ("int32", ()), "Time_GYR": ("float64", ())}
 PARAMETERS_FORBIDDEN = ("Time", "Redshift", "MassTable", "NumPart_ThisFile", "NumPart_Total",
                         "NumPart_Total_HighWord", "NumFiles")
 PARAMETERS_REQUIRED = (
@@ -88,8 +88,9 @@ PYNBODY_RTOL = 1e-3
 
 # --- file discovery ---------------------------------------------------------------------
 
-def snapshot_files(path) -> tuple[list[Path], list[str]]:
-    """All files of the snapshot ``path`` belongs to, and problems found on the way."""
+def snapshot_files(path, ic: bool = False) -> tuple[list[Path], list[str]]:
+    """All files of the snapshot ``path`` belongs to, and problems found on the way.
+    ``ic=True``: a single IC file may have any name (``ics.hdf5``, section 9)."""
     p = Path(path)
     if p.is_dir():
         zeros = sorted(p.glob("*.0.hdf5"))
@@ -108,7 +109,7 @@ def snapshot_files(path) -> tuple[list[Path], list[str]]:
     if m is None:
         if k != 1:
             problems.append(f"{p}: single-file name but NumFilesPerSnapshot = {k}")
-        if not re.match(r"^[^.]+_\d{3,}\.hdf5$", p.name):
+        if not ic and not re.match(r"^[^.]+_\d{3,}\.hdf5$", p.name):
             problems.append(f"{p}: name is not <SnapshotFileBase>_NNN.hdf5 with a dot-free base")
         return [p], problems
     prefix = m.group(1)
@@ -421,7 +422,8 @@ def _check_dataset_attrs(dset, fspec, units, comoving: bool, bad: _Ctx) -> None:
             abs(powers[t] - p) > EXPONENT_ATOL * max(1.0, abs(p)) for t, p in expect_tokens.items())):
         bad(f"VarDescription tokens {powers} differ from section 8: {expect_tokens} "
             f"(e.g. {fspec.var_description()!r})")
-    for key, expect in (("aexp-scale-exponent", fspec.aexp(comoving)), ("h-scale-exponent", fspec.h)):
+    for key, expect in (("aexp-scale-exponent", fspec.aexp(comoving)),
+                        ("h-scale-exponent", fspec.hexp(comoving))):
         if abs(a[key] - expect) > EXPONENT_ATOL * max(1.0, abs(expect)):
             bad(f"{key} = {_fmt(a[key])}, section 8 requires {expect!r}")
     if units is not None:
@@ -550,6 +552,28 @@ def _comoving_flag(f) -> bool:
     return hdr is not None and float(hdr.attrs.get("Omega0", 0.0)) != 0.0
 
 
+def _check_time_gyr(f, comoving: bool, units, bad: _Ctx) -> None:
+    """Non-comoving snapshots carry Time_GYR = Time x UnitTime_in_s / Julian Gyr in /Header
+    and (when /Parameters is not empty) in /Parameters: pynbody's time (section 3)."""
+    hdr = f["Header"].attrs
+    par = f["Parameters"].attrs if "Parameters" in f else {}
+    if comoving:
+        for where, attrs in (("/Header", hdr), ("/Parameters", par)):
+            if "Time_GYR" in attrs:
+                bad(f"{where} Time_GYR in a comoving run (pynbody would not compute the age)")
+        return
+    if "Time" not in hdr or units is None:
+        return
+    want = float(hdr["Time"]) * units.time_s / (1e9 * spec.c.SECONDS_PER_JULIAN_YEAR)
+    places = [("/Header", hdr)] + ([("/Parameters", par)] if len(par) else [])
+    for where, attrs in places:
+        if "Time_GYR" not in attrs:
+            bad(f"{where}: missing Time_GYR (pynbody then reports the age of an empty universe, "
+                "1/H0, as the time)")
+        elif not _close(float(attrs["Time_GYR"]), want, 1e-12):
+            bad(f"{where} Time_GYR = {_fmt(attrs['Time_GYR'])} but Time x UnitTime_in_s = {want!r} Gyr")
+
+
 def _check_file(path: Path, ic: bool, out: list[str]) -> dict:
     bad = _Ctx(str(path), out)
     info: dict = {"path": path}
@@ -570,6 +594,8 @@ def _check_file(path: Path, ic: bool, out: list[str]) -> dict:
             _check_parameters(f, ic, comoving, bad.sub(" /Parameters"))
             gamma = _check_config(f, bad.sub(" /Config"))
             units = _check_units(f, bad.sub(" /Units")) or _units_fallback(f)
+            if not ic:
+                _check_time_gyr(f, comoving, units, bad)
             try:
                 npart = np.asarray(hdr.attrs["NumPart_ThisFile"], dtype=np.int64).reshape(-1)
                 mtab = np.asarray(hdr.attrs["MassTable"], dtype=np.float64).reshape(-1)
@@ -662,7 +688,7 @@ def check_snapshot(path, ic: bool = False) -> list[str]:
     ``path`` is a single-file snapshot, any piece of a multi-file snapshot
     (all pieces are checked), or a snapdir directory.
     """
-    files, problems = snapshot_files(path)
+    files, problems = snapshot_files(path, ic)
     infos = [_check_file(fp, ic, problems) for fp in files]
     _check_across(infos, problems)
     return problems
@@ -677,7 +703,7 @@ def main(argv=None) -> int:
     nbad = 0
     seen: set[Path] = set()
     for name in args.files:
-        files, _ = snapshot_files(name)
+        files, _ = snapshot_files(name, args.ic)
         key = files[0].resolve() if files else Path(name)
         if key in seen:
             continue

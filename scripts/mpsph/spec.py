@@ -1,4 +1,4 @@
-"""Machine-readable form of docs/snapshot-format.md (version 1.0), section 8.
+"""Machine-readable form of docs/snapshot-format.md (version 1.1), section 8.
 
 One table drives both the synthetic writer (mpsph.testing) and the checker
 (mpsph.snapcheck), so the numbers live in one place; the tests additionally
@@ -15,7 +15,7 @@ from fractions import Fraction
 from . import constants as c
 from .units import Units
 
-SPEC_VERSION = "1.0"
+SPEC_VERSION = "1.1"
 NTYPES = 6
 ELEMENTS = (
     "Hydrogen", "Helium", "Carbon", "Nitrogen", "Oxygen",
@@ -23,12 +23,23 @@ ELEMENTS = (
 )
 SPH_KERNELS = ("cubic", "quartic", "quintic", "wendland2", "wendland4", "wendland6")
 
-# h-exponent of time fields (StellarFormationTime, LastPromotionTime) and of
-# Header/Time in non-comoving runs. Section 8.3 gives 0 and section 10 tells
-# the pynbody helper to use Time * UnitTime_in_s; note that physics.md section 1
-# (t_phys = t_int U_t / h) and yt's time unit through the h-folded unit_base
-# imply -1. Kept in one place so that a spec fix is a one-line change here.
-TIME_H_EXPONENT = 0.0
+# h-exponent of the internal (code) value of time fields (StellarFormationTime,
+# LastPromotionTime) and of the code time in non-comoving runs: physics.md
+# section 1, t_phys = t_int U_t / h. Spec 1.1 stores every non-comoving value
+# h-free (written exponent 0): stored time = t_int / h.
+TIME_H_EXPONENT = -1.0
+
+
+def stores_h_free(version: str | None, comoving: bool) -> bool:
+    """True if a file of this SnapshotSpecVersion stores h-free values (section 6):
+    spec >= 1.1 and a non-comoving run. Comoving runs keep GADGET's h-scaled values."""
+    return (not comoving) and version not in (None, "", "1.0")
+
+
+def code_h_exponent(length_scaling: float, mass_scaling: float) -> float:
+    """h-exponent of the internal value of a quantity with these powers of U_L, U_M
+    (GADGET h-scaled units: lengths and masses carry h^-1, velocities none)."""
+    return -(float(length_scaling) + float(mass_scaling))
 
 # pynbody's unit tokens and the cgs value each stands for (SOLAR_MASS and
 # SEC_PER_YEAR: the spec's 1.989e33 g and Julian year; pynbody's own Msol and yr
@@ -69,7 +80,7 @@ class FieldSpec:
     ncomp: int                     # 1 -> shape (N,), 3 -> (N, 3)
     tokens: tuple[tuple[str, float], ...]   # VarDescription unit tokens and powers
     a_comoving: float              # a-exponent in comoving runs
-    h: float                       # h-exponent (all runs)
+    h: float                       # h-exponent of the internal (h-scaled) value
     description: str
 
     @property
@@ -82,6 +93,11 @@ class FieldSpec:
 
     def aexp(self, comoving: bool) -> float:
         return self.a_comoving if comoving else 0.0
+
+    def hexp(self, comoving: bool) -> float:
+        """h-exponent written to the file: as in GADGET for comoving runs, 0 for
+        non-comoving runs, whose values are stored h-free (section 6)."""
+        return self.h if comoving else 0.0
 
     def cgs_factor(self, units: Units) -> float:
         f = 1.0

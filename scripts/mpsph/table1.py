@@ -44,7 +44,7 @@ from . import constants as c
 from .analysis import (MetalBudget, a_crit, centre_of_mass_velocity, entropy_from_u, hot_cold_split, metal_budget,
                        mu_for_temperature, unbound_mask)
 from .sfrlog import SfrSummary, plot_sfr, read_sfr, summarise
-from .snapshot import Snapshot, load, snapshot_pieces
+from .snapshot import Snapshot, code_time, load, snapshot_pieces
 from .units import Units
 
 PAPER_CSV = Path(__file__).resolve().parents[2] / "data" / "paper" / "paper_table1.csv"
@@ -126,9 +126,9 @@ def list_snapshots(run_dir, base: str = "snapshot") -> list[Path]:
 def snapshot_time_gyr(path) -> tuple[float, float]:
     """(code time, h^-1 Gyr) from a snapshot's header, without reading particles."""
     with h5py.File(snapshot_pieces(path)[0], "r") as f:
-        t = float(f["Header"].attrs["Time"])
         units = Units.from_attrs(f["Units"].attrs if "Units" in f else f["Parameters"].attrs)
         comoving = float(f["Header"].attrs.get("Omega0", 0.0)) != 0.0
+        t = code_time(dict(f["Header"].attrs), comoving)
     if comoving:
         raise ValueError(f"{path}: comoving snapshot; Table 1 is defined for the isolated collapses")
     return t, float(units.time_in_gyr(t))

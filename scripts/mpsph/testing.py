@@ -1,9 +1,13 @@
-"""Synthetic, fully spec-conforming snapshots for tests (snapshot-format.md 1.0).
+"""Synthetic, fully spec-conforming snapshots for tests (snapshot-format.md 1.1).
 
 This is the reference the C++ writer is compared against: attribute names,
 types, scalar dataspaces and exponents follow the spec exactly; the particle
 data are random but physically self-consistent (Entropy from Density and
 InternalEnergy, Metallicity = 1 - H - He, Temperature from u).
+
+The arrays, ``time`` and the softening parameters are the stored numbers: in
+non-comoving files (spec 1.1) these are h-free (physical value = number x
+CGSConversionFactor), in comoving files GADGET h-scaled comoving numbers.
 """
 
 from __future__ import annotations
@@ -205,6 +209,7 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
     if n_dm and "Masses" not in parts.get(1, {}):
         mass_table[1] = dm_mass
     cosmo = (0.3, 0.7, 0.045) if comoving else (0.0, 0.0, 0.0)
+    time_gyr = None if comoving else time * units.time_s / (1e9 * c.SECONDS_PER_JULIAN_YEAR)
     params = {
         "UnitLength_in_cm": units.length_cm,
         "UnitMass_in_g": units.mass_g,
@@ -224,6 +229,7 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
         "DesNumNgb": 32,
         "MultiphaseAlpha": 50.0,
         "StarFormationEfficiency": 0.1,
+        **({} if comoving else {"Time_GYR": time_gyr}),
         **(parameters or {}),
     }
     config = {
@@ -248,7 +254,7 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
                 f, npart_this=this, npart_total=totals, mass_table=mass_table, time=time,
                 redshift=(1.0 / time - 1.0) if comoving else 0.0, box_size=box, nfiles=nfiles,
                 omega0=cosmo[0], omega_lambda=cosmo[1], omega_baryon=cosmo[2], hubble=hubble,
-                flags=flags, git_commit="synthetic", git_date="1970-01-01")
+                flags=flags, git_commit="synthetic", git_date="1970-01-01", time_gyr=time_gyr)
             writer.write_parameters(f, params)
             writer.write_config(f, config)
             writer.write_units(f, units)

@@ -1,4 +1,4 @@
-"""Low-level writers for spec-conforming snapshot/IC files (snapshot-format.md 1.0).
+"""Low-level writers for spec-conforming snapshot/IC files (snapshot-format.md 1.1).
 
 Used by the synthetic test snapshots (mpsph.testing) and meant for Python IC
 tools: every group and attribute is written exactly as sections 3-8 require.
@@ -33,12 +33,13 @@ def write_field(group: h5py.Group, spec: FieldSpec, data, units: Units, comoving
     l, m, v = spec.lmv
     factor = spec.cgs_factor(units)
     aexp = spec.aexp(comoving)
+    hexp = spec.hexp(comoving)
     h5attrs.write_string(dset, "VarDescription", spec.var_description())
     h5attrs.write_scalar(dset, "CGSConversionFactor", factor, np.float64)
     h5attrs.write_scalar(dset, "aexp-scale-exponent", aexp, np.float64)
-    h5attrs.write_scalar(dset, "h-scale-exponent", spec.h, np.float64)
+    h5attrs.write_scalar(dset, "h-scale-exponent", hexp, np.float64)
     h5attrs.write_scalar(dset, "a_scaling", aexp, np.float64)
-    h5attrs.write_scalar(dset, "h_scaling", spec.h, np.float64)
+    h5attrs.write_scalar(dset, "h_scaling", hexp, np.float64)
     h5attrs.write_scalar(dset, "length_scaling", l, np.float64)
     h5attrs.write_scalar(dset, "mass_scaling", m, np.float64)
     h5attrs.write_scalar(dset, "velocity_scaling", v, np.float64)
@@ -51,7 +52,8 @@ def write_header(f: h5py.File, *, npart_this: list[int], npart_total: list[int],
                  mass_table: list[float], time: float, redshift: float, box_size: float,
                  nfiles: int, omega0: float, omega_lambda: float, omega_baryon: float,
                  hubble: float, flags: dict[str, int], git_commit: str = "unknown",
-                 git_date: str = "unknown", double_precision: bool = True) -> None:
+                 git_date: str = "unknown", double_precision: bool = True,
+                 time_gyr: float | None = None) -> None:
     hdr = f.require_group("Header")
     total = np.asarray(npart_total, dtype=np.uint64)
     h5attrs.write_array(hdr, "NumPart_ThisFile", npart_this, np.uint64)
@@ -62,6 +64,8 @@ def write_header(f: h5py.File, *, npart_this: list[int], npart_total: list[int],
                       ("Omega0", omega0), ("OmegaLambda", omega_lambda),
                       ("OmegaBaryon", omega_baryon), ("HubbleParam", hubble)):
         h5attrs.write_scalar(hdr, name, val, np.float64)
+    if time_gyr is not None:  # non-comoving runs: the time pynbody reports (section 3)
+        h5attrs.write_scalar(hdr, "Time_GYR", time_gyr, np.float64)
     h5attrs.write_scalar(hdr, "NumFilesPerSnapshot", nfiles, np.int32)
     for name in ("Flag_Sfr", "Flag_Cooling", "Flag_Feedback", "Flag_StellarAge", "Flag_Metals"):
         h5attrs.write_scalar(hdr, name, int(flags.get(name, 0)), np.int32)

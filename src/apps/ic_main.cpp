@@ -32,6 +32,14 @@ double to_double(const std::string& k, const std::string& v) {
   if (v.empty() || *end) throw Error("--" + k + ": '" + v + "' is not a number");
   return x;
 }
+// Default text: %.10g, so 3.085678e21 rather than std::to_string's 22 digits.
+template <class T>
+std::string default_text(T x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", double(x));
+  return buf;
+}
+
 template <class T>
 Option num(T& x, const std::string& help) {
   return {[&x, help](const std::string& v) {
@@ -41,7 +49,7 @@ Option num(T& x, const std::string& help) {
             }
             x = T(d);
           },
-          help, std::to_string(x)};
+          help, default_text(x)};
 }
 Option lattice_kind(ics::LatticeKind& k) {
   return {[&k](const std::string& v) {
@@ -202,10 +210,15 @@ int main(int argc, char** argv) {
     Options opts = it->second.options();
     std::string output;
     Units units;
+    // The paper's model (S06 collapse) is in h-scaled units with h = 0.7; the
+    // test problems are unit-free (h = 1). The IC file records it as
+    // HubbleParam and stores h-free values (snapshot-format.md sections 6, 9).
+    units.hubble = it->first == "collapse" ? 0.7 : 1.0;
     opts["output"] = {[&](const std::string& v) { output = v; }, "output HDF5 file (required)", ""};
     opts["unit-length"] = num(units.length_cm, "UnitLength_in_cm written to /Units");
     opts["unit-mass"] = num(units.mass_g, "UnitMass_in_g written to /Units");
     opts["unit-velocity"] = num(units.velocity_cm_s, "UnitVelocity_in_cm_per_s written to /Units");
+    opts["hubble"] = num(units.hubble, "h of the model's h-scaled units (collapse: h^-1 kpc, 1e10 h^-1 Msun), written as HubbleParam");
     for (int k = 2; k < argc; ++k) {
       std::string a = argv[k];
       if (a == "--help") {
@@ -223,6 +236,7 @@ int main(int argc, char** argv) {
       }
     }
     if (output.empty()) throw Error("--output FILE is required");
+    if (!(units.hubble > 0)) throw Error("--hubble must be > 0");
     const ics::ICParticles ic = it->second.make();
     ics::write_ic(output, ic, units);
     std::size_t n = 0;

@@ -220,7 +220,7 @@ std::vector<OutputField> ChemistryModule::output_fields() const {
     f.push_back({dataset(k), Family::Star, kStar, MemType::Double, DiskType::F32, 0, 0, 0, 0, 0, UnitKind::None,
                  "dimensionless", what + " at birth", "chemistry", star_column(k)});
   }
-  f.push_back({"SNIaTime", Family::Star, kStar, MemType::Double, DiskType::F32, 1, 0, -1, 0, 0, UnitKind::Time, "s",
+  f.push_back({"SNIaTime", Family::Star, kStar, MemType::Double, DiskType::F32, 1, 0, -1, 0, -1, UnitKind::Time, "s",
                "time of the star's SNIa event in code units (-1: released)", "chemistry"});
   return f;
 }

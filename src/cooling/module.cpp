@@ -100,7 +100,7 @@ std::vector<OutputField> CoolingModule::output_fields() const {
       {"ElectronAbundance", Family::Gas, kGas, MemType::Double, DiskType::F32, 0, 0, 0, 0, 0, UnitKind::None,
        "dimensionless", "electron number density relative to hydrogen (SD93 table at the particle's T and Z)",
        "cooling"},
-      {"CoolingTime", Family::Gas, kGas, MemType::Double, DiskType::F32, 1, 0, -1, 0, 1, UnitKind::Code, "s",
+      {"CoolingTime", Family::Gas, kGas, MemType::Double, DiskType::F32, 1, 0, -1, 0, -1, UnitKind::Code, "s",
        "radiative cooling time at output", "cooling"},
   };
 }

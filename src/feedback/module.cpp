@@ -174,7 +174,7 @@ std::vector<OutputField> FeedbackModule::output_fields() const {
        "1 if the particle was promoted cold -> hot since the previous snapshot", "feedback"},
       {kCount, Family::Gas, kGas, MemType::U32, DiskType::U32, 0, 0, 0, 0, 0, UnitKind::None, "dimensionless",
        "cumulative number of promotions", "feedback"},
-      {kLastPromotion, Family::Gas, kGas, MemType::Double, DiskType::F32, 1, 0, -1, 0, 0, UnitKind::Time, "s",
+      {kLastPromotion, Family::Gas, kGas, MemType::Double, DiskType::F32, 1, 0, -1, 0, -1, UnitKind::Time, "s",
        "code time of the last promotion, -1 if never", "feedback"},
   };
 }

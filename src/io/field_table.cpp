@@ -38,7 +38,7 @@ const std::vector<OutputField>& output_fields() {
        UnitKind::SolarMassYr, "g s^-1", "instantaneous star formation rate", "starform"},
       {"Metallicity", Family::Gas, kGas, MemType::Double, DiskType::F32, 0, 0, 0, 0, 0, UnitKind::None,
        "dimensionless", "metal mass fraction Z = 1 - X - Y", "chemistry"},
-      {"StellarFormationTime", Family::Star, kStar, MemType::Double, DiskType::F32, 1, 0, -1, 0, 0,
+      {"StellarFormationTime", Family::Star, kStar, MemType::Double, DiskType::F32, 1, 0, -1, 0, -1,
        UnitKind::Time, "s", "formation time in code units", "starform"},
       {"InitialMass", Family::Star, kStar, MemType::Double, DiskType::F64, 0, 1, 0, 0, -1, UnitKind::Code, "g",
        "stellar mass at birth", "starform"},

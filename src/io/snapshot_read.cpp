@@ -92,11 +92,41 @@ void read_field(hid_t group, const std::string& where, const OutputField& f, Par
   }
 }
 
+// True for files of spec version >= 1.1, whose values are stored h-free
+// (docs/snapshot-format.md section 6); older files and files without a
+// version (other codes' ICs) hold internal h-scaled values.
+bool stores_h_free(hid_t header) {
+  if (!h5::has_attr(header, "SnapshotSpecVersion")) return false;
+  const std::string v = h5::attr_string(header, "SnapshotSpecVersion");
+  return !v.empty() && v != "1.0";
+}
+
+// Multiplies rows [row0, row0+n) of a floating column by s (negative times,
+// the "never" markers, stay).
+void to_internal(const OutputField& f, ParticleStore& store, std::size_t row0, std::size_t n, double s) {
+  const std::string& c = f.column_name();
+  const bool keep_negative = f.unit == UnitKind::Time;
+  auto scale = [&](auto* x) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(keep_negative && x[i] < 0)) x[i] = decltype(+x[i])(x[i] * s);
+  };
+  switch (f.mem) {
+    case MemType::Vec3:
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) store.get<Vec3>(c)[row0 + i][k] *= s;
+      break;
+    case MemType::Double: scale(store.get<double>(c).data() + row0); break;
+    case MemType::Float: scale(store.get<float>(c).data() + row0); break;
+    default: throw Error("internal: integer field " + f.name + " has an h-exponent");
+  }
+}
+
 }  // namespace
 
 SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const ReadOptions& opt) {
   if (!fs::exists(path)) throw Error(path.string() + ": file does not exist");
   SnapshotInfo info;
+  bool h_free = false;
   std::vector<fs::path> pieces;
   {
     h5::Handle file = h5::open_file(path.string());
@@ -108,6 +138,28 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
     info.time = h5::has_attr(hdr.id(), "Time") ? h5::attr_double(hdr.id(), "Time") : 0.0;
     info.box_size = h5::has_attr(hdr.id(), "BoxSize") ? h5::attr_double(hdr.id(), "BoxSize") : 0.0;
     if (h5::has_attr(hdr.id(), "HubbleParam")) info.units.hubble = h5::attr_double(hdr.id(), "HubbleParam");
+    h_free = stores_h_free(hdr.id());
+  }
+  // Spec >= 1.1 files hold physical (h-free) values; internal = stored x h^-hexp
+  // (docs/snapshot-format.md sections 6 and 9).
+  const double h_file = info.units.hubble;
+  const double h_run = opt.expect_units ? opt.expect_units->hubble : h_file;
+  if (h_free) {
+    if (!(h_file > 0) || !std::isfinite(h_file))
+      throw Error(path.string() + ": /Header HubbleParam " + std::to_string(h_file) + " must be > 0");
+    // The same numbers mean other particles under another h: refuse, as for /Units.
+    if (std::abs(h_file - h_run) > 1e-9 * h_run) {
+      char buf[512];
+      std::snprintf(buf, sizeof buf,
+                    "%s: the file's HubbleParam %g differs from the run's %g; it stores h-free values, so its "
+                    "particles would change size and mass in the run's h-scaled units (make the ICs with "
+                    "mpsph-ic --hubble %g, or set HubbleParam %g)",
+                    path.string().c_str(), h_file, h_run, h_run, h_file);
+      throw Error(buf);
+    }
+    info.time *= h_run;
+    info.box_size *= h_run;
+    info.units.hubble = h_run;
   }
   // Counts per type per piece.
   std::vector<std::array<std::size_t, kNumTypes>> per_file;
@@ -160,11 +212,13 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
         ensure_column(store, f);
         const std::size_t r = f.family == Family::All ? row : f.family == Family::Gas ? row : row - star_begin;
         read_field(g.id(), where, f, store, r, n);
+        if (h_free && f.h != 0) to_internal(f, store, r, n, std::pow(h_run, -f.h));
       }
       if (!h5::exists(g.id(), "Masses")) {
         if (mass_table[t] <= 0)
           throw Error(where + "/Masses: dataset missing and /Header MassTable[" + std::to_string(t) + "] is not > 0");
-        for (std::size_t i = 0; i < n; ++i) store.mass()[row + i] = mass_table[t];
+        const double m = h_free ? mass_table[t] * h_run : mass_table[t];
+        for (std::size_t i = 0; i < n; ++i) store.mass()[row + i] = m;
       }
       if (t == 0 && !h5::exists(g.id(), "InternalEnergy"))
         throw Error(where + "/InternalEnergy: dataset missing (gas needs a specific internal energy)");

@@ -16,6 +16,8 @@ namespace mpsph::io {
 
 namespace {
 
+constexpr const char* kSpecVersion = "1.1";
+
 std::string full(double x) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);
@@ -63,23 +65,57 @@ hid_t file_type(DiskType t) {
   return H5T_IEEE_F64LE;
 }
 
+// The stored value of a field: the internal (h-scaled) value times h^f.h, i.e.
+// physical in units of U_L, U_M, U_V (spec 1.1, section 6). Negative times
+// are "never" markers (-1) and stay as they are.
+double stored_scale(const OutputField& f, const Units& u) { return f.h == 0 ? 1.0 : std::pow(u.hubble, f.h); }
+
+template <class T>
+std::vector<T> scaled(const T* x, std::size_t n, double s, bool keep_negative) {
+  std::vector<T> out(x, x + n);
+  for (T& v : out)
+    if (!(keep_negative && v < 0)) v = T(v * s);
+  return out;
+}
+
+void write_attrs(hid_t ds, const OutputField& f, const Units& units);
+
 void write_field(hid_t group, const OutputField& f, const ColumnBase& col, std::size_t first, std::size_t n,
                  const Units& units) {
   h5::Handle ds;
+  const double s = stored_scale(f, units);
+  const bool keep_negative = f.unit == UnitKind::Time;
   switch (f.mem) {
     case MemType::Vec3: {
       const auto& v = static_cast<const Column<Vec3>&>(col).data;
-      ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 3, v.data() + first);
+      if (s == 1.0) {
+        ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 3, v.data() + first);
+      } else {
+        std::vector<Vec3> w(v.begin() + std::ptrdiff_t(first), v.begin() + std::ptrdiff_t(first + n));
+        for (Vec3& x : w)
+          for (int k = 0; k < 3; ++k) x[k] *= s;
+        ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 3, w.data());
+      }
       break;
     }
     case MemType::Double: {
       const auto& v = static_cast<const Column<double>&>(col).data;
-      ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 0, v.data() + first);
+      if (s == 1.0) {
+        ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 0, v.data() + first);
+      } else {
+        const auto w = scaled(v.data() + first, n, s, keep_negative);
+        ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 0, w.data());
+      }
       break;
     }
     case MemType::Float: {
       const auto& v = static_cast<const Column<float>&>(col).data;
-      ds = h5::write_dataset(group, f.name, H5T_NATIVE_FLOAT, file_type(f.disk), n, 0, v.data() + first);
+      if (s == 1.0) {
+        ds = h5::write_dataset(group, f.name, H5T_NATIVE_FLOAT, file_type(f.disk), n, 0, v.data() + first);
+      } else {
+        const auto w = scaled(v.data() + first, n, s, keep_negative);
+        ds = h5::write_dataset(group, f.name, H5T_NATIVE_FLOAT, file_type(f.disk), n, 0, w.data());
+      }
       break;
     }
     case MemType::U64: {
@@ -98,22 +134,28 @@ void write_field(hid_t group, const OutputField& f, const ColumnBase& col, std::
       break;
     }
   }
+  write_attrs(ds.id(), f, units);
+}
+
+void write_attrs(hid_t ds, const OutputField& f, const Units& units) {
   const double factor = cgs_factor(f, units);
-  const double aexp = 0.0;  // non-comoving runs write every a-exponent as 0
-  h5::attr(ds.id(), "VarDescription", var_description(f));
-  h5::attr(ds.id(), "CGSConversionFactor", factor);
-  h5::attr(ds.id(), "aexp-scale-exponent", aexp);
-  h5::attr(ds.id(), "h-scale-exponent", f.h);
-  h5::attr(ds.id(), "a_scaling", aexp);
-  h5::attr(ds.id(), "h_scaling", f.h);
+  // Non-comoving runs store h-free values (h folded in above), so every a- and
+  // h-exponent is 0: value x CGSConversionFactor is the physical cgs value.
+  const double aexp = 0.0, hexp = 0.0;
+  h5::attr(ds, "VarDescription", var_description(f));
+  h5::attr(ds, "CGSConversionFactor", factor);
+  h5::attr(ds, "aexp-scale-exponent", aexp);
+  h5::attr(ds, "h-scale-exponent", hexp);
+  h5::attr(ds, "a_scaling", aexp);
+  h5::attr(ds, "h_scaling", hexp);
   // Exponents of the code units the stored value scales with; Msun/yr is a
   // mass per time, U_M U_L^-1 U_V.
   const bool solar = f.unit == UnitKind::SolarMassYr;
-  h5::attr(ds.id(), "length_scaling", solar ? -1.0 : f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.L : 0.0);
-  h5::attr(ds.id(), "mass_scaling", solar ? 1.0 : f.unit == UnitKind::Code ? f.M : 0.0);
-  h5::attr(ds.id(), "velocity_scaling", solar ? 1.0 : f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.V : 0.0);
-  h5::attr(ds.id(), "to_cgs", factor);
-  h5::attr(ds.id(), "Description", f.description);
+  h5::attr(ds, "length_scaling", solar ? -1.0 : f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.L : 0.0);
+  h5::attr(ds, "mass_scaling", solar ? 1.0 : f.unit == UnitKind::Code ? f.M : 0.0);
+  h5::attr(ds, "velocity_scaling", solar ? 1.0 : f.unit == UnitKind::Code || f.unit == UnitKind::Time ? f.V : 0.0);
+  h5::attr(ds, "to_cgs", factor);
+  h5::attr(ds, "Description", f.description);
 }
 
 bool mem_type_matches(const OutputField& f, const ColumnBase& c) {
@@ -137,6 +179,9 @@ std::string mpi_version() {
   return s;
 }
 
+// Physical time in Julian Gyr (pynbody's Gyr), the OWLS/EAGLE Time_GYR.
+double time_gyr(const SnapshotInfo& info) { return info.units.time_to_s(info.time) / 3.15576e16; }
+
 void write_header(hid_t file, const ParticleStore& store, const SnapshotInfo& info) {
   h5::Handle hdr = h5::create_group(file, "Header");
   std::vector<std::uint64_t> n(6);
@@ -150,9 +195,13 @@ void write_header(hid_t file, const ParticleStore& store, const SnapshotInfo& in
   h5::attr(hdr.id(), "NumPart_Total", lo);
   h5::attr(hdr.id(), "NumPart_Total_HighWord", hi);
   h5::attr(hdr.id(), "MassTable", std::vector<double>(6, 0.0));
-  h5::attr(hdr.id(), "Time", info.time);
+  // Stored h-free like the particle data (section 6): yt takes Time in units of
+  // U_L/U_V and BoxSize in U_L; pynbody takes its time from Time_GYR.
+  const double h = info.units.hubble;
+  h5::attr(hdr.id(), "Time", info.time / h);
+  h5::attr(hdr.id(), "Time_GYR", time_gyr(info));
   h5::attr(hdr.id(), "Redshift", 0.0);
-  h5::attr(hdr.id(), "BoxSize", info.box_size);
+  h5::attr(hdr.id(), "BoxSize", info.box_size / h);
   h5::attr(hdr.id(), "NumFilesPerSnapshot", std::int32_t{1});
   h5::attr(hdr.id(), "Omega0", 0.0);
   h5::attr(hdr.id(), "OmegaLambda", 0.0);
@@ -167,21 +216,38 @@ void write_header(hid_t file, const ParticleStore& store, const SnapshotInfo& in
   h5::attr(hdr.id(), "Flag_DoublePrecision", std::int32_t{1});
   h5::attr(hdr.id(), "Git_commit", git_commit());
   h5::attr(hdr.id(), "Git_date", git_date());
-  h5::attr(hdr.id(), "SnapshotSpecVersion", std::string("1.0"));
+  h5::attr(hdr.id(), "SnapshotSpecVersion", std::string(kSpecVersion));
+}
+
+// Parameters the readers interpret as lengths of the stored data (yt merges
+// BoxSize over the header, pynbody builds eps from the softenings): written
+// h-free like the data. Every other parameter is written as the run read it.
+bool reader_length(const std::string& key) {
+  return key == "BoxSize" || key.rfind("SofteningComovingClass", 0) == 0 || key.rfind("SofteningMaxPhysClass", 0) == 0;
 }
 
 void write_parameters(hid_t file, const SnapshotInfo& info) {
   h5::Handle g = h5::create_group(file, "Parameters");
   if (!info.params) return;
+  const double h = info.units.hubble;
   for (const auto& spec : info.params->registry().specs()) {
     const std::string& v = info.params->values().at(spec.name);
     switch (spec.type) {
-      case ParamType::Double: h5::attr(g.id(), spec.name, std::strtod(v.c_str(), nullptr)); break;
+      case ParamType::Double: {
+        double x = std::strtod(v.c_str(), nullptr);
+        // Non-comoving runs: the physical softening is the comoving one
+        // (setup.cpp accepts 0 for it); pynbody takes min(comoving, max-phys).
+        if (x == 0 && spec.name.rfind("SofteningMaxPhysClass", 0) == 0)
+          x = info.params->get_double("SofteningComovingClass" + spec.name.substr(21));
+        h5::attr(g.id(), spec.name, reader_length(spec.name) ? x / h : x);
+        break;
+      }
       case ParamType::Int:
       case ParamType::Bool: h5::attr(g.id(), spec.name, std::int32_t(std::strtol(v.c_str(), nullptr, 10))); break;
       default: h5::attr(g.id(), spec.name, v); break;
     }
   }
+  h5::attr(g.id(), "Time_GYR", time_gyr(info));
 }
 
 void write_config(hid_t file, const SnapshotInfo& info) {
@@ -206,6 +272,21 @@ void write_units(hid_t file, const Units& u) {
   h5::attr(g.id(), "UnitDensity_in_cgs", u.density_cgs());
   h5::attr(g.id(), "UnitEnergy_in_cgs", u.energy_cgs());
   h5::attr(g.id(), "UnitPressure_in_cgs", u.pressure_cgs());
+}
+
+// Gas Temperature in K from u by the code's one T <-> u convention
+// (Units::gas_temperature), in every snapshot and IC, so that yt and pynbody
+// need no ElectronAbundance or mean molecular weight of their own.
+void write_temperature(hid_t group, const ParticleStore& store, const Units& units) {
+  if (!store.has("InternalEnergy") || store.has("Temperature")) return;
+  const auto& u = store.get<double>("InternalEnergy");
+  std::vector<double> temp(store.n_gas());
+  for (std::size_t i = 0; i < temp.size(); ++i) temp[i] = units.gas_temperature(u[i]);
+  h5::Handle ds = h5::write_dataset(group, "Temperature", H5T_NATIVE_DOUBLE, H5T_IEEE_F32LE, temp.size(), 0, temp.data());
+  const OutputField f{"Temperature", Family::Gas, 1u, MemType::Double, DiskType::F32, 0, 0, 0, 0, 0,
+                      UnitKind::Temperature, "K", "gas temperature from u by the code's T <-> u convention "
+                      "(mu_ionised at T >= 1e4 K, mu_neutral below; core/units.hpp gas_temperature)", "sph"};
+  write_attrs(ds.id(), f, units);
 }
 
 }  // namespace
@@ -247,6 +328,7 @@ void write_snapshot(const std::filesystem::path& path, const ParticleStore& stor
           }
         }
       }
+      if (t == 0) write_temperature(g.id(), store, info.units);
       first += n;
     }
   } catch (...) {

@@ -36,7 +36,7 @@ make_ic() {  # make_ic SCENE FILE
     collapse) "$mpsph_ic" collapse --ngas 1000 --output "$2" > /dev/null ;;
     multiphase | feedback) "$mpsph_ic" collapse --ngas 1000 --output "$2" > /dev/null ;;
     # 10^3 gas at 10 rho* (h = 0.7) and 10^4 K: stars form from the first steps
-    starbox) "$mpsph_ic" lattice --n-per-side 10 --box 10 --density 2.1101775e-3 --pressure 0.29613 \
+    starbox) "$mpsph_ic" lattice --n-per-side 10 --box 10 --density 2.1101775e-3 --pressure 0.29613 --hubble 0.7 \
                --output "$2" > /dev/null ;;
   esac
 }

@@ -54,6 +54,14 @@ struct SceneResult {
   std::uint64_t woken = 0;  // wake-ups by the timestep limiter
 };
 
+// The scene's IC file, in the run's HubbleParam (IC files carry the run's h:
+// spec 1.1 files are h-free and the reader refuses another h).
+inline void write_scene_ics(const std::filesystem::path& file, const ParticleStore& ics, io::SnapshotInfo info,
+                            const ParameterSet& params) {
+  info.units.hubble = params.get_double("HubbleParam");
+  io::write_snapshot(file, ics, info);
+}
+
 // A scene whose Simulation stays alive after the run, for tests that inspect
 // the particles in double precision or a module's own counters.
 struct LiveScene {
@@ -68,12 +76,12 @@ inline LiveScene start_scene(const std::string& name, const ParticleStore& ics, 
   ensure_mpi();
   LiveScene s;
   const auto dir = scene_dir(name);
-  io::write_snapshot(dir / "ics.hdf5", ics, ic_info);
   const std::string text = "InitCondFile " + (dir / "ics.hdf5").string() + "\nOutputDir " + (dir / "out").string() +
                            "\nProgressEvery 1000000000\n" + keys;
   s.out = dir / "out";
   s.registry = std::make_unique<ParameterRegistry>(sim::build_parameter_registry(modules));
   s.params = std::make_unique<ParameterSet>(ParameterSet::parse_text(text, name + ".param", *s.registry));
+  write_scene_ics(dir / "ics.hdf5", ics, ic_info, *s.params);
   s.sim = std::make_unique<sim::Simulation>(*s.params, Comm(), modules);
   return s;
 }
@@ -109,11 +117,11 @@ inline SceneResult run_scene(const std::string& name, const ParticleStore& ics, 
                              const sim::ModuleCatalog& modules = sim::standard_modules()) {
   ensure_mpi();
   const auto dir = scene_dir(name);
-  io::write_snapshot(dir / "ics.hdf5", ics, ic_info);
   const std::string text = "InitCondFile " + (dir / "ics.hdf5").string() + "\nOutputDir " + (dir / "out").string() +
                            "\nProgressEvery 1000000000\n" + keys;
   const ParameterRegistry registry = sim::build_parameter_registry(modules);
   const ParameterSet params = ParameterSet::parse_text(text, name + ".param", registry);
+  write_scene_ics(dir / "ics.hdf5", ics, ic_info, params);
   Comm comm;
   const double t0 = MPI_Wtime();
   sim::Simulation s(params, comm, modules);

@@ -324,11 +324,32 @@ def test_truncated_exponent_attribute_rejected(snap):
 
 
 def test_wrong_h_exponent_rejected(snap):
+    """Spec 1.1 non-comoving files are h-free: a GADGET-style -1 is an error."""
     def fn(f):
         d = f["PartType0/Coordinates"]
         for key in ("h-scale-exponent", "h_scaling"):
-            h5attrs.write_scalar(d, key, 0.0, np.float64)
-    assert_reports(damaged(snap, fn), "h-scale-exponent = 0.0, section 8 requires -1.0")
+            h5attrs.write_scalar(d, key, -1.0, np.float64)
+    assert_reports(damaged(snap, fn), "h-scale-exponent = -1.0, section 8 requires 0.0")
+
+
+def test_missing_or_wrong_time_gyr_rejected(snap):
+    def drop(f):
+        del f["Header"].attrs["Time_GYR"]
+    assert_reports(damaged(snap, drop), "/Header: missing Time_GYR")
+
+    def wrong(f):
+        h5attrs.write_scalar(f["Parameters"], "Time_GYR", 1.0, np.float64)
+    assert_reports(damaged(snap, wrong), "/Parameters Time_GYR = 1.0 but Time x UnitTime_in_s")
+
+
+def test_ic_may_have_any_single_file_name(tmp_path):
+    """The README's `ics.hdf5` passes with --ic; a snapshot still needs <base>_NNN.hdf5."""
+    import shutil
+    s = write_synthetic_snapshot(tmp_path / "snapshot_000.hdf5")
+    ic = tmp_path / "ics.hdf5"
+    shutil.copy(s.files[0], ic)
+    assert not [p for p in check_snapshot(ic, ic=True) if "name is not" in p]
+    assert [p for p in check_snapshot(ic) if "name is not" in p]
 
 
 def test_nonzero_a_exponent_in_noncomoving_run_rejected(snap):
@@ -427,7 +448,9 @@ def test_reference_attribute_values(snap):
     """Values typed in from section 8 so that a wrong catalogue entry cannot hide."""
     with h5py.File(snap.files[0], "r") as f:
         ent = f["PartType0/Entropy"].attrs
-        assert ent["h-scale-exponent"] == pytest.approx(-4.0 / 3.0, rel=1e-15)
+        assert ent["h-scale-exponent"] == 0.0      # non-comoving spec 1.1: stored h-free
+        assert spec.field_catalogue(0, True)["Entropy"].hexp(True) == pytest.approx(-4.0 / 3.0, rel=1e-15)
+        assert f["Header"].attrs["Time_GYR"] == pytest.approx(0.5 * 3.085678e16 / 3.15576e16, rel=1e-15)
         assert ent["mass_scaling"] == pytest.approx(-2.0 / 3.0, rel=1e-15)
         assert ent["length_scaling"] == 2.0 and ent["velocity_scaling"] == 2.0
         assert h5attrs.decode(ent["VarDescription"]).startswith(

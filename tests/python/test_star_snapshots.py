@@ -28,7 +28,7 @@ def star_run(tmp_path_factory):
     d = tmp_path_factory.mktemp("stars")
     # 10^3 gas particles at 10 rho* (h = 0.7) and 10^4 K, periodic, no gravity
     r = subprocess.run([str(MPSPH_IC), "lattice", "--n-per-side", "10", "--box", "10", "--density", "2.1101775e-3",
-                        "--pressure", "0.29613", "--output", str(d / "ics.hdf5")], capture_output=True, text=True)
+                        "--pressure", "0.29613", "--hubble", "0.7", "--output", str(d / "ics.hdf5")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     (d / "run.param").write_text(
         f"InitCondFile {d / 'ics.hdf5'}\nOutputDir {d / 'out'}\nTimeMax 0.08\nTimeBetSnapshot 0.08\n"

@@ -28,7 +28,9 @@ struct OutputField {
   MemType mem;
   DiskType disk;
   double L, M, V;            // unit exponents (code units)
-  double a, h;               // exponents of a and h (comoving runs; a is written 0 otherwise)
+  double a, h;               // exponents of a and h of the internal (h-scaled) value: physical = value
+                             // x factor x h^h (times: -1, t_phys = t U_t / h). Non-comoving snapshots
+                             // store value x h^h and write both exponents as 0 (snapshot-format.md 6).
   UnitKind unit;
   std::string cgs_text;      // bracketed cgs unit text, e.g. "g cm^-3"
   std::string description;
