@@ -68,20 +68,20 @@ def test_loads_as_gadgethdf_without_unit_warnings(iso):
 
 
 def test_units_of_standard_arrays(iso):
-    """Non-comoving run: h-exponents as in section 8, every a-exponent 0."""
+    """Non-comoving run (spec 1.1): h-free, so no h and no a in any unit."""
     s = load_pynbody(iso.pynbody_path)
     u = iso.units
-    assert same_unit(s["pos"].units, f"{u.length_cm!r} cm h**-1")
+    assert same_unit(s["pos"].units, f"{u.length_cm!r} cm")
     assert same_unit(s["vel"].units, f"{u.velocity_cm_s!r} cm s**-1")
-    assert same_unit(s["mass"].units, f"{u.mass_g!r} g h**-1")
-    assert same_unit(s.g["rho"].units, f"{u.density_cgs!r} g cm**-3 h**2")
+    assert same_unit(s["mass"].units, f"{u.mass_g!r} g")
+    assert same_unit(s.g["rho"].units, f"{u.density_cgs!r} g cm**-3")
     assert same_unit(s.g["u"].units, f"{u.velocity_cm_s**2!r} cm**2 s**-2")
     assert same_unit(s.g["StarFormationRate"].units, "Msol yr**-1")
     assert same_unit(s.g["Entropy"].units,
                      f"{u.mass_g ** (-2 / 3) * u.length_cm**2 * u.velocity_cm_s**2!r} "
-                     "g**-2/3 cm**4 s**-2 h**-4/3")
-    assert same_unit(s.g["HotPhaseReservoirEnergy"].units, f"{u.energy_cgs!r} erg h**-1")
-    assert same_unit(s.s["InitialMass"].units, f"{u.mass_g!r} g h**-1")
+                     "g**-2/3 cm**4 s**-2")
+    assert same_unit(s.g["HotPhaseReservoirEnergy"].units, f"{u.energy_cgs!r} erg")
+    assert same_unit(s.s["InitialMass"].units, f"{u.mass_g!r} g")
     assert same_unit(s.g["temp"].units, "K")
 
 
@@ -90,13 +90,13 @@ def test_physical_values_from_units_group(iso):
     u, h = iso.units, iso.hubble
     assert s.properties["h"] == pytest.approx(0.7)
     np.testing.assert_allclose(by_id(s.g, "pos", "cm"),
-                               truth_by_id(iso, 0, "Coordinates") * u.length_cm / h, rtol=1e-12)
+                               truth_by_id(iso, 0, "Coordinates") * u.length_cm, rtol=1e-12)
     np.testing.assert_allclose(by_id(s.g, "mass", "g"),
-                               truth_by_id(iso, 0, "Masses") * u.mass_g / h, rtol=1e-6)
+                               truth_by_id(iso, 0, "Masses") * u.mass_g, rtol=1e-6)
     np.testing.assert_allclose(np.asarray(s.dm["mass"].in_units("g")),
-                               iso.mass_table[1] * u.mass_g / h, rtol=1e-6)
+                               iso.mass_table[1] * u.mass_g, rtol=1e-6)
     np.testing.assert_allclose(by_id(s.g, "rho", "g cm**-3"),
-                               truth_by_id(iso, 0, "Density") * u.density_cgs * h**2, rtol=1e-6)
+                               truth_by_id(iso, 0, "Density") * u.density_cgs, rtol=1e-6)
 
 
 def test_time_tform_and_smooth_helpers(iso):
@@ -150,8 +150,33 @@ def test_two_file_snapshot_loads_all_pieces(two):
         np.testing.assert_array_equal(np.sort(np.asarray(s["iord"])),
                                       np.arange(1, 551, dtype=np.uint64))
         np.testing.assert_allclose(by_id(s.s, "mass", "g"),
-                                   truth_by_id(two, 4, "Masses") * two.units.mass_g / two.hubble,
-                                   rtol=1e-6)
+                                   truth_by_id(two, 4, "Masses") * two.units.mass_g, rtol=1e-6)
+
+
+def test_raw_pynbody_load_as_a_new_user(iso):
+    """pynbody.load(path) and nothing else: the arrays the issue names work and hold the
+    physical values of the stored numbers and /Units."""
+    u = iso.units
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        s = pynbody.load(str(iso.pynbody_path))
+        total = float(s.gas["mass"].sum().in_units("Msol"))
+        eps_gas = np.asarray(s.gas["eps"].in_units("kpc"))
+        eps_dm = np.asarray(s.dm["eps"].in_units("kpc"))
+        temp = by_id(s.gas, "temp")
+        t_gyr = float(s.properties["time"].in_units("Gyr"))
+    assert not [str(w.message) for w in caught if "unit" in str(w.message).lower()]
+    assert total == pytest.approx(iso.particles[0]["Masses"].astype(np.float64).sum() * u.mass_g
+                                  / float(U.Msol.in_units("g")), rel=1e-6)
+    kpc = float(U.kpc.in_units("cm"))
+    np.testing.assert_allclose(eps_gas, 0.5 * u.length_cm / kpc, rtol=1e-12)   # SofteningComovingClass0
+    np.testing.assert_allclose(eps_dm, 1.0 * u.length_cm / kpc, rtol=1e-12)
+    np.testing.assert_allclose(temp, truth_by_id(iso, 0, "Temperature"), rtol=1e-7)
+    assert t_gyr == pytest.approx(iso.time * u.time_s / 3.15576e16, rel=1e-12)
+    np.testing.assert_allclose(by_id(s.g, "pos", "kpc"), truth_by_id(iso, 0, "Coordinates") * u.length_cm / kpc,
+                               rtol=1e-12)
+    np.testing.assert_allclose(by_id(s.g, "rho", "g cm**-3"),
+                               truth_by_id(iso, 0, "Density") * u.density_cgs, rtol=1e-6)
 
 
 def test_warning_detection_is_live(tmp_path):

@@ -1,5 +1,7 @@
 """yt reads our snapshots as GadgetHDF5Dataset with the physical values /Units imply
-(snapshot-format.md sections 10 and 11.2)."""
+(snapshot-format.md sections 10 and 11.2): through load_yt, and as plain ``yt.load(path)``.
+Non-comoving files (spec 1.1) store h-free numbers: physical = stored x U; comoving files
+GADGET's h-scaled comoving numbers: physical = stored x U x a / h."""
 
 import numpy as np
 import pytest
@@ -54,13 +56,15 @@ def test_isolated_mass_and_position_match_units_group(iso):
     u, h = iso.units, iso.hubble
     msun_g = float(ds.quan(1.0, "Msun").to("g"))
     kpc_cm = float(ds.quan(1.0, "kpc").to("cm"))
-    want_m = truth_by_id(iso, 0, "Masses") * u.mass_g / h / msun_g
+    assert h == 0.7   # and no h anywhere below: the file is h-free
+    want_m = truth_by_id(iso, 0, "Masses") * u.mass_g / msun_g
     np.testing.assert_allclose(by_id(ad, "PartType0", "Masses", "Msun"), want_m, rtol=1e-6)
-    want_x = truth_by_id(iso, 0, "Coordinates") * u.length_cm / h / kpc_cm
+    want_x = truth_by_id(iso, 0, "Coordinates") * u.length_cm / kpc_cm
     np.testing.assert_allclose(by_id(ad, "PartType0", "Coordinates", "kpc"), want_x, rtol=1e-12)
     # dark matter masses come from MassTable
     np.testing.assert_allclose(ad["PartType1", "Masses"].to("g").d,
-                               iso.mass_table[1] * u.mass_g / h, rtol=1e-12)
+                               iso.mass_table[1] * u.mass_g, rtol=1e-12)
+    assert float(ds.current_time.to("s")) == pytest.approx(iso.time * u.time_s, rel=1e-12)
 
 
 def test_isolated_thermodynamic_fields(iso):
@@ -69,7 +73,9 @@ def test_isolated_thermodynamic_fields(iso):
     np.testing.assert_allclose(by_id(ad, "PartType0", "InternalEnergy", "cm**2/s**2"),
                                truth_by_id(iso, 0, "InternalEnergy") * u.velocity_cm_s**2, rtol=1e-6)
     np.testing.assert_allclose(by_id(ad, "PartType0", "Density", "g/cm**3"),
-                               truth_by_id(iso, 0, "Density") * u.density_cgs * h**2, rtol=1e-6)
+                               truth_by_id(iso, 0, "Density") * u.density_cgs, rtol=1e-6)
+    np.testing.assert_allclose(by_id(ad, "PartType0", "Temperature", "K"),
+                               truth_by_id(iso, 0, "Temperature"), rtol=1e-7)
     np.testing.assert_allclose(by_id(ad, "PartType0", "Velocities", "cm/s"),
                                truth_by_id(iso, 0, "Velocities") * u.velocity_cm_s, rtol=1e-6)
 
@@ -118,4 +124,44 @@ def test_two_file_snapshot_loads_all_pieces(two):
     ids = np.sort(ad["PartType0", "ParticleIDs"].d.astype(np.uint64))
     np.testing.assert_array_equal(ids, np.sort(two.particles[0]["ParticleIDs"]))
     np.testing.assert_allclose(by_id(ad, "PartType4", "Masses", "g"),
-                               truth_by_id(two, 4, "Masses") * two.units.mass_g / two.hubble, rtol=1e-6)
+                               truth_by_id(two, 4, "Masses") * two.units.mass_g, rtol=1e-6)
+
+
+# --- as a new user: yt.load(path), nothing else ------------------------------------------
+
+def yt_msun_ratio(u):
+    """yt's default mass unit (1e10 of its Msun) over the file's U_M."""
+    return 1e10 * float(yt.YTQuantity(1.0, "Msun").to("g")) / u.mass_g
+
+
+def test_raw_yt_load_isolated(iso):
+    ds = yt.load(str(iso.yt_path))
+    assert type(ds) is GadgetHDF5Dataset and ds.cosmological_simulation == 0
+    ad = ds.all_data()
+    u, r = iso.units, yt_msun_ratio(iso.units)
+    assert r == pytest.approx(0.99970631, abs=1e-8)   # the only difference from the file
+    for t in (0, 4):
+        p = f"PartType{t}"
+        np.testing.assert_allclose(by_id(ad, p, "Masses", "g"), truth_by_id(iso, t, "Masses") * u.mass_g * r,
+                                   rtol=1e-6)
+        np.testing.assert_allclose(by_id(ad, p, "Coordinates", "cm"),
+                                   truth_by_id(iso, t, "Coordinates") * u.length_cm, rtol=3e-7)
+    np.testing.assert_allclose(ad["PartType1", "Masses"].to("g").d, iso.mass_table[1] * u.mass_g * r,
+                               rtol=1e-12)
+    np.testing.assert_allclose(by_id(ad, "PartType0", "Density", "g/cm**3"),
+                               truth_by_id(iso, 0, "Density") * u.density_cgs * r, rtol=1e-6)
+    np.testing.assert_allclose(by_id(ad, "PartType0", "Temperature", "K"),
+                               truth_by_id(iso, 0, "Temperature"), rtol=1e-7)
+    assert float(ds.current_time.to("s")) == pytest.approx(iso.time * u.time_s, rel=3e-7)
+
+
+def test_raw_yt_load_comoving(cosmo):
+    """Comoving files keep GADGET's h-scaled comoving numbers, which yt converts itself."""
+    ds = yt.load(str(cosmo.yt_path))
+    assert ds.cosmological_simulation == 1
+    ad = ds.all_data()
+    u, h, a = cosmo.units, cosmo.hubble, cosmo.time
+    np.testing.assert_allclose(by_id(ad, "PartType0", "Coordinates", "cm"),
+                               truth_by_id(cosmo, 0, "Coordinates") * u.length_cm * a / h, rtol=3e-7)
+    np.testing.assert_allclose(by_id(ad, "PartType0", "Masses", "g"),
+                               truth_by_id(cosmo, 0, "Masses") * u.mass_g / h * yt_msun_ratio(u), rtol=1e-6)
