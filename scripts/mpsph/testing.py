@@ -21,7 +21,7 @@ import numpy as np
 
 from . import constants as c
 from . import writer
-from .spec import ELEMENTS, NTYPES, field_catalogue
+from .spec import ELEMENTS, NTYPES, TIME_H_EXPONENT, code_h_exponent, field_catalogue
 from .units import GADGET_UNITS, Units
 
 # Fractions of Z carried by the nine core elements' metals (C..Fe); they sum
@@ -175,7 +175,8 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
                              dm_mass: float = 1e-3, units: Units = GADGET_UNITS,
                              compression: bool = False, time: float = 0.5,
                              fields: dict[int, dict[str, np.ndarray]] | None = None,
-                             parameters: dict | None = None) -> SyntheticSnapshot:
+                             parameters: dict | None = None,
+                             code_units: bool = False) -> SyntheticSnapshot:
     """Write a synthetic snapshot named like ``path`` = ``<dir>/<base>_NNN.hdf5``.
 
     ``nfiles > 1`` writes ``<dir>/snapdir_NNN/<base>_NNN.<i>.hdf5`` instead.
@@ -190,6 +191,12 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
     arrays, overriding ``n_gas``/``n_dm``/``n_star``. The random arrays are
     drawn first, so the same seed gives the same values for what is not
     replaced. ``parameters`` adds or replaces ``/Parameters`` entries.
+
+    ``code_units=True`` (non-comoving only): every array, ``time``, ``dm_mass`` and the
+    softenings are internal h-scaled values, converted to the stored h-free numbers
+    (x h^hexp of section 8) on writing, as the C++ writer does; ``mpsph.snapshot.load``
+    gives them back (to float32 rounding). The returned ``particles``/``time`` are the
+    stored numbers either way.
     """
     outdir, base, snapnum = _split_path(Path(path))
     fields = fields or {}
@@ -208,6 +215,17 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
     mass_table = [0.0] * NTYPES
     if n_dm and "Masses" not in parts.get(1, {}):
         mass_table[1] = dm_mass
+    soft = {"SofteningComovingClass0": 0.5, "SofteningMaxPhysClass0": 0.5,
+            "SofteningComovingClass1": 1.0, "SofteningMaxPhysClass1": 1.0}
+    if code_units and not comoving:
+        for t, d in parts.items():
+            cat = field_catalogue(t, comoving)
+            for name in d:
+                d[name] = stored_from_code(d[name], cat[name].h, hubble,
+                                           keep_negative=bool(cat[name].tokens) and cat[name].tokens[0][0] == "U_T")
+        time = time * hubble ** TIME_H_EXPONENT
+        mass_table = [m / hubble for m in mass_table]
+        soft = {k: v / hubble for k, v in soft.items()}
     cosmo = (0.3, 0.7, 0.045) if comoving else (0.0, 0.0, 0.0)
     time_gyr = None if comoving else time * units.time_s / (1e9 * c.SECONDS_PER_JULIAN_YEAR)
     params = {
@@ -221,8 +239,7 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
         "TimeBegin": 0.1 if comoving else 0.0,
         "TimeMax": 1.0,
         "NumFilesPerSnapshot": nfiles,
-        "SofteningComovingClass0": 0.5, "SofteningMaxPhysClass0": 0.5,
-        "SofteningComovingClass1": 1.0, "SofteningMaxPhysClass1": 1.0,
+        **soft,
         **{f"SofteningClassOfPartType{t}": (0 if t in (0, 4) else 1) for t in range(NTYPES)},
         "SnapshotFileBase": base,
         "OutputDir": str(outdir),
@@ -274,4 +291,30 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
                              config=config)
 
 
-__all__ = ["write_synthetic_snapshot", "SyntheticSnapshot", "ELEMENTS"]
+def stored_from_code(arr, hexp: float, hubble: float, keep_negative: bool = False) -> np.ndarray:
+    """Internal (h-scaled) values -> the h-free numbers a spec-1.1 non-comoving file stores."""
+    arr = np.asarray(arr)
+    if hexp == 0 or not np.issubdtype(arr.dtype, np.floating):
+        return arr
+    out = (arr.astype(np.float64) * hubble**hexp).astype(arr.dtype)
+    return np.where(arr < 0, arr, out) if keep_negative else out
+
+
+def overwrite_with_code_values(path, ptype: int, values: dict[str, np.ndarray]) -> None:
+    """Overwrite datasets of ``PartType<ptype>`` with internal (code-unit) values, converted
+    to what the file stores (h-free in spec-1.1 non-comoving files, via the dataset's own
+    length_scaling + mass_scaling): for tests that poke hand-made code values into a file."""
+    with h5py.File(path, "r+") as f:
+        hdr = f["Header"].attrs
+        h = float(hdr["HubbleParam"])
+        comoving = float(hdr.get("OmegaLambda", 0.0)) != 0.0 or float(hdr.get("Omega0", 0.0)) != 0.0
+        h_free = not comoving and hdr.get("SnapshotSpecVersion", b"1.0") not in (b"1.0", "1.0")
+        g = f[f"PartType{ptype}"]
+        for name, arr in values.items():
+            d = g[name]
+            hexp = code_h_exponent(d.attrs["length_scaling"], d.attrs["mass_scaling"]) if h_free else 0.0
+            d[...] = stored_from_code(np.asarray(arr, dtype=d.dtype), hexp, h)
+
+
+__all__ = ["write_synthetic_snapshot", "SyntheticSnapshot", "ELEMENTS", "stored_from_code",
+           "overwrite_with_code_values"]

@@ -6,7 +6,7 @@ import pytest
 
 from mpsph import figure1
 from mpsph.analysis import annulus_areas
-from mpsph.testing import write_synthetic_snapshot
+from mpsph.testing import overwrite_with_code_values, write_synthetic_snapshot
 
 EDGES = np.linspace(0.0, 30.0, 16)  # the default bins, 2 h^-1 kpc wide
 MID = 0.5 * (EDGES[1:] + EDGES[:-1])
@@ -95,12 +95,9 @@ def test_alpha_table_reports_each_run_and_the_spread():
 def _write(path, arrays, seed):
     pos, vel, mass, ent = arrays
     snap = write_synthetic_snapshot(path, n_gas=len(pos), n_dm=10, n_star=0, seed=seed)
-    with h5py.File(snap.files[0], "r+") as f:
-        g = f["PartType0"]
-        g["Coordinates"][...] = pos
-        g["Velocities"][...] = vel
-        g["Masses"][...] = mass
-        g["Entropy"][...] = ent
+    # code (h-scaled) values; the file stores them h-free (spec 1.1)
+    overwrite_with_code_values(snap.files[0], 0, {"Coordinates": pos, "Velocities": vel, "Masses": mass,
+                                                  "Entropy": ent})
     return snap
 
 
@@ -115,8 +112,7 @@ def test_command_writes_the_png_and_the_table(tmp_path, capsys):
     _write(tmp_path / "dec" / "snapshot_000.hdf5", (pos, vel, mass2, ent), 2)
     # Rescale entropies to the snapshot's A_crit so that the split is the one the test intends.
     for d in ("std", "dec"):
-        with h5py.File(tmp_path / d / "snapshot_000.hdf5", "r+") as f:
-            f["PartType0"]["Entropy"][...] = ent * a_c
+        overwrite_with_code_values(tmp_path / d / "snapshot_000.hdf5", 0, {"Entropy": ent * a_c})
     out = tmp_path / "fig1.png"
     assert figure1.main([str(tmp_path / "std" / "snapshot_000.hdf5"), str(tmp_path / "dec" / "snapshot_000.hdf5"),
                          "--out", str(out), "--table", f"again={tmp_path / 'std' / 'snapshot_000.hdf5'}"]) == 0
@@ -126,8 +122,9 @@ def test_command_writes_the_png_and_the_table(tmp_path, capsys):
     std = figure1.snapshot_profiles(figure1.load(tmp_path / "std" / "snapshot_000.hdf5"))
     dec = figure1.snapshot_profiles(figure1.load(tmp_path / "dec" / "snapshot_000.hdf5"))
     np.testing.assert_allclose(std.sigma_cold, sig_cold, rtol=1e-5, atol=1e-12)
-    # Non-comoving time in h^-1 Gyr: code time x U_L / U_V.
-    assert std.time_gyr == pytest.approx(snap.time * snap.units.length_cm / snap.units.velocity_cm_s / 3.15576e16)
+    # Non-comoving time in h^-1 Gyr: code time x U_L / U_V (code time = stored time x h).
+    assert std.time_gyr == pytest.approx(snap.time * snap.hubble * snap.units.length_cm / snap.units.velocity_cm_s
+                                         / 3.15576e16)
     np.testing.assert_allclose(dec.sigma_hot, 2 * sig_hot, rtol=1e-5, atol=1e-12)
     assert dec.hot_fraction_inside > std.hot_fraction_inside
     # A comma-separated list is one run's snapshots, averaged.

@@ -51,7 +51,8 @@ def test_stars_carry_birth_time_metallicity_and_elements(star_run):
         n = len(s["Masses"])
         assert n > 100
         tform = s["StellarFormationTime"][:]
-        assert np.all((tform > 0) & (tform <= 0.08 + 1e-7))
+        # stored h-free (spec 1.1): code time / h, in U_t
+        assert np.all((tform > 0) & (tform <= 0.08 / H + 1e-7))
         # Z = 1 - X - Y for gas and stars, and the nine core elements where yt looks for them
         for grp in (g, s):
             x = grp["ElementAbundance/Hydrogen"][:].astype(np.float64)
@@ -82,7 +83,7 @@ def test_yt_loads_stars_with_physical_times_and_metallicity(star_run):
     np.testing.assert_allclose(ad["PartType4", "Metallicity"].d[yt_order], z[order], rtol=1e-6)
     fe = ad["PartType0", "Iron"].d
     assert fe.max() > 0
-    # formation time: code time -> s with h folded in
+    # formation time: stored as h-free, yt reads it as it is
     t_yt = ad["PartType4", "StellarFormationTime"].d[yt_order]
     np.testing.assert_allclose(t_yt, tform[order], rtol=1e-6)
     assert float(ds.current_time.to("s")) == pytest.approx(0.08 * UNIT_TIME_S / H, rel=1e-6)
@@ -100,10 +101,8 @@ def test_pynbody_loads_stars_with_physical_tform_and_metals(star_run):
     order = np.argsort(ids)
     p_order = np.argsort(np.asarray(s.s["iord"]))
     gyr = np.asarray(s.s["tform"].in_units("Gyr"))[p_order]
-    # The helper's documented time convention (spec.TIME_H_EXPONENT, docs/snapshot-format.md
-    # section 8.3); it differs from yt's by h, an open point of issue 21.
-    from mpsph.spec import TIME_H_EXPONENT
-    want = tform[order] * UNIT_TIME_S * H**TIME_H_EXPONENT / 3.15576e16
+    # stored h-free (spec 1.1): stored x UnitTime_in_s is physical, as yt reads it
+    want = tform[order] * UNIT_TIME_S / 3.15576e16
     np.testing.assert_allclose(gyr, want, rtol=1e-3)
     np.testing.assert_allclose(np.asarray(s.s["metals"])[p_order], z[order], rtol=1e-6)
     assert np.asarray(s.g["Fe"]).max() > 0

@@ -99,7 +99,9 @@ def hand_made_fields(metals=True, potential=True):
 
 def make_run(run_dir, times=(1.03,), *, sfr=True, used=None, **kw):
     run_dir.mkdir(parents=True, exist_ok=True)
-    snaps = [write_synthetic_snapshot(run_dir / f"snapshot_{i:03d}.hdf5", time=t, fields=hand_made_fields(**kw))
+    # hand-made code (h-scaled) values, stored h-free as the C++ writer does (spec 1.1)
+    snaps = [write_synthetic_snapshot(run_dir / f"snapshot_{i:03d}.hdf5", time=t, fields=hand_made_fields(**kw),
+                                      code_units=True)
              for i, t in enumerate(times)]
     lines = used if used is not None else {"HubbleParam": "0.7", "DecouplingOn": "1", "DecouplingAlpha": "50",
                                            "FeedbackOn": "1", "FeedbackEpsilonC": "0.5"}

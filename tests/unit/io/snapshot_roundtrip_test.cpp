@@ -1,10 +1,14 @@
 // HDF5 snapshots: write -> read gives back every column at the precision of
-// its on-disk type, a second round trip is bit-exact, header and units are right.
+// its on-disk type, a second round trip is bit-exact, header and units are right;
+// with h != 1 the file holds h-free values (spec 1.1) and the reader restores
+// the internal ones.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "io_test_util.hpp"
+#include "mpsph/core/error.hpp"
 #include "mpsph/io/fields.hpp"
 #include "mpsph/io/hdf5.hpp"
 #include "mpsph/io/snapshot.hpp"
@@ -15,11 +19,12 @@ using mpsph::Family;
 using mpsph::ParticleStore;
 using mpsph_test::as_f32;
 
-mpsph::io::SnapshotInfo info_for_test() {
+// h = 1: stored = internal, so the round trip is exact at the disk precision.
+mpsph::io::SnapshotInfo info_for_test(double hubble = 1.0) {
   mpsph::io::SnapshotInfo info;
   info.time = 0.123456789;
   info.box_size = 25.0;
-  info.units.hubble = 0.7;
+  info.units.hubble = hubble;
   return info;
 }
 
@@ -36,7 +41,7 @@ TEST(SnapshotRoundTrip, EveryColumnComesBackAtItsDiskPrecision) {
   const auto info = mpsph::io::read_snapshot(file, r, opt);
   EXPECT_EQ(info.time, 0.123456789);
   EXPECT_EQ(info.box_size, 25.0);
-  EXPECT_EQ(info.units.hubble, 0.7);
+  EXPECT_EQ(info.units.hubble, 1.0);
   ASSERT_EQ(r.counts(), s.counts());
   EXPECT_EQ(r.id(), s.id());
   EXPECT_EQ(r.type(), s.type());
@@ -100,16 +105,19 @@ TEST(SnapshotRoundTrip, HeaderAndUnitsAttributes) {
   ParticleStore s;
   mpsph_test::make_snapshot_store(s);
   const auto file = dir / "snap.hdf5";
-  mpsph::io::write_snapshot(file, s, info_for_test());
+  mpsph::io::write_snapshot(file, s, info_for_test(0.7));
 
   auto f = mpsph::h5::open_file(file.string());
   auto hdr = mpsph::h5::open_group(f.id(), "Header");
   EXPECT_EQ(mpsph::h5::attr_uints(hdr.id(), "NumPart_ThisFile"), (std::vector<std::uint64_t>{3, 4, 0, 0, 2, 0}));
   EXPECT_EQ(mpsph::h5::attr_uints(hdr.id(), "NumPart_Total"), (std::vector<std::uint64_t>{3, 4, 0, 0, 2, 0}));
   EXPECT_EQ(mpsph::h5::attr_doubles(hdr.id(), "MassTable"), std::vector<double>(6, 0.0));
-  EXPECT_EQ(mpsph::h5::attr_double(hdr.id(), "Time"), 0.123456789);
-  EXPECT_EQ(mpsph::h5::attr_double(hdr.id(), "BoxSize"), 25.0);
+  // h-free: code time / h, box / h; Time_GYR = physical time in Julian Gyr
+  EXPECT_EQ(mpsph::h5::attr_double(hdr.id(), "Time"), 0.123456789 / 0.7);
+  EXPECT_EQ(mpsph::h5::attr_double(hdr.id(), "BoxSize"), 25.0 / 0.7);
   EXPECT_EQ(mpsph::h5::attr_double(hdr.id(), "HubbleParam"), 0.7);
+  EXPECT_NEAR(mpsph::h5::attr_double(hdr.id(), "Time_GYR"), 0.123456789 / 0.7 * 3.085678e16 / 3.15576e16, 1e-15);
+  EXPECT_EQ(mpsph::h5::attr_string(hdr.id(), "SnapshotSpecVersion"), "1.1");
   EXPECT_EQ(mpsph::h5::attr_int(hdr.id(), "NumFilesPerSnapshot"), 1);
 
   auto units = mpsph::h5::open_group(f.id(), "Units");
@@ -139,6 +147,89 @@ TEST(SnapshotRoundTrip, HeaderAndUnitsAttributes) {
   std::vector<std::uint64_t> ids(2);
   mpsph::h5::read_dataset(g4.id(), "ParticleIDs", H5T_NATIVE_UINT64, ids.data());
   EXPECT_EQ(ids, (std::vector<std::uint64_t>{18, 19}));
+}
+
+// h = 0.7: stored = internal x h^hexp with every h-exponent written 0, so that
+// value x CGSConversionFactor is physical (what yt and pynbody read); Temperature
+// is written for the gas; the reader gives back the internal values.
+TEST(SnapshotRoundTrip, NonComovingFilesStoreHFreeValues) {
+  mpsph_test::TempDir dir;
+  ParticleStore s;
+  mpsph_test::make_snapshot_store(s);
+  const double h = 0.7;
+  const auto file = dir / "snap_000.hdf5";
+  mpsph::io::write_snapshot(file, s, info_for_test(h));
+  {
+    auto f = mpsph::h5::open_file(file.string());
+    auto g0 = mpsph::h5::open_group(f.id(), "PartType0");
+    auto g4 = mpsph::h5::open_group(f.id(), "PartType4");
+    std::vector<double> x(9), m(3), rho(3), hsml(3), A(3), temp(3), tform(2), m0(2);
+    mpsph::h5::read_dataset(g0.id(), "Coordinates", H5T_NATIVE_DOUBLE, x.data());
+    mpsph::h5::read_dataset(g0.id(), "Masses", H5T_NATIVE_DOUBLE, m.data());
+    mpsph::h5::read_dataset(g0.id(), "Density", H5T_NATIVE_DOUBLE, rho.data());
+    mpsph::h5::read_dataset(g0.id(), "SmoothingLength", H5T_NATIVE_DOUBLE, hsml.data());
+    mpsph::h5::read_dataset(g0.id(), "Entropy", H5T_NATIVE_DOUBLE, A.data());
+    mpsph::h5::read_dataset(g0.id(), "Temperature", H5T_NATIVE_DOUBLE, temp.data());
+    mpsph::h5::read_dataset(g4.id(), "StellarFormationTime", H5T_NATIVE_DOUBLE, tform.data());
+    mpsph::h5::read_dataset(g4.id(), "InitialMass", H5T_NATIVE_DOUBLE, m0.data());
+    const mpsph::Units units;
+    const double inv_h = std::pow(h, -1.0);  // the writer's factor h^hexp
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(x[3 * i], s.pos()[i][0] * inv_h);
+      EXPECT_EQ(m[i], as_f32(s.mass()[i] * inv_h));
+      EXPECT_EQ(rho[i], as_f32(s.get<double>("Density")[i] * std::pow(h, 2.0)));
+      EXPECT_EQ(hsml[i], as_f32(s.get<double>("SmoothingLength")[i] * inv_h));
+      EXPECT_EQ(A[i], as_f32(s.get<double>("Entropy")[i] * std::pow(h, 2 * (1 - 5.0 / 3.0))));
+      EXPECT_EQ(temp[i], as_f32(units.gas_temperature(s.get<double>("InternalEnergy")[i])));
+    }
+    for (std::size_t j = 0; j < 2; ++j) {
+      EXPECT_EQ(tform[j], as_f32(s.get<double>("StellarFormationTime")[j] * inv_h));
+      EXPECT_EQ(m0[j], s.get<double>("InitialMass")[j] * inv_h);
+    }
+    for (const char* name : {"Coordinates", "Masses", "Density", "Entropy", "Temperature"}) {
+      auto d = mpsph::h5::Handle(H5Dopen2(g0.id(), name, H5P_DEFAULT), H5Dclose);
+      EXPECT_EQ(mpsph::h5::attr_double(d.id(), "h-scale-exponent"), 0.0) << name;
+      EXPECT_EQ(mpsph::h5::attr_double(d.id(), "h_scaling"), 0.0) << name;
+      EXPECT_EQ(mpsph::h5::attr_double(d.id(), "aexp-scale-exponent"), 0.0) << name;
+    }
+  }
+  ParticleStore r;
+  mpsph::io::ReadOptions opt;
+  const mpsph::Units run = info_for_test(h).units;
+  opt.expect_units = &run;
+  const auto info = mpsph::io::read_snapshot(file, r, opt);
+  EXPECT_NEAR(info.time, 0.123456789, 1e-15);
+  EXPECT_NEAR(info.box_size, 25.0, 1e-13);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.pos()[i][k], s.pos()[i][k], 4e-16 * std::abs(s.pos()[i][k])) << i;
+    EXPECT_NEAR(r.mass()[i], s.mass()[i], 1.2e-7 * s.mass()[i]) << i;
+  }
+  for (const char* name : {"Density", "SmoothingLength", "Entropy"})
+    for (std::size_t i = 0; i < s.n_gas(); ++i)
+      EXPECT_NEAR(r.get<double>(name)[i], s.get<double>(name)[i], 1.2e-7 * s.get<double>(name)[i]) << name;
+  for (std::size_t j = 0; j < s.n_star(); ++j)
+    EXPECT_NEAR(r.get<double>("StellarFormationTime")[j], s.get<double>("StellarFormationTime")[j],
+                1.2e-7 * s.get<double>("StellarFormationTime")[j]);
+}
+
+// An h-free file read into a run of another h would change its particles: refused.
+TEST(SnapshotRoundTrip, OtherHubbleParamIsRefused) {
+  mpsph_test::TempDir dir;
+  ParticleStore s;
+  mpsph_test::make_snapshot_store(s);
+  const auto file = dir / "ics.hdf5";
+  mpsph::io::write_snapshot(file, s, info_for_test(1.0));
+  ParticleStore r;
+  mpsph::io::ReadOptions opt;
+  const mpsph::Units run = info_for_test(0.7).units;
+  opt.expect_units = &run;
+  try {
+    mpsph::io::read_snapshot(file, r, opt);
+    FAIL() << "no error";
+  } catch (const mpsph::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("HubbleParam 1 differs from the run's 0.7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mpsph-ic --hubble 0.7"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
