@@ -4,6 +4,7 @@
 // gradients, h = 0.7 units; reading one dataset of a snapshot, and a
 // per-step log (energy.txt, sfr.txt, feedback.txt) as named columns.
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -51,11 +52,25 @@ inline Box make_box(double n_h, double T, double side = 10.0, int n_per_side = 8
   return b;
 }
 
+// A dataset in internal (h-scaled) units: spec >= 1.1 files store h-free values,
+// internal = stored x h^(length_scaling + mass_scaling) (docs/snapshot-format.md
+// section 6); "never" times (< 0) stay.
 inline std::vector<double> read_column(const std::filesystem::path& snapshot, int type, const std::string& name) {
   h5::Handle f = h5::open_file(snapshot.string());
   h5::Handle g = h5::open_group(f.id(), "PartType" + std::to_string(type));
   std::vector<double> v(h5::dataset_shape(g.id(), name).n);
   h5::read_dataset(g.id(), name, H5T_NATIVE_DOUBLE, v.data());
+  h5::Handle hdr = h5::open_group(f.id(), "Header");
+  if (!h5::has_attr(hdr.id(), "SnapshotSpecVersion") || h5::attr_string(hdr.id(), "SnapshotSpecVersion") == "1.0")
+    return v;
+  const double h = h5::attr_double(hdr.id(), "HubbleParam");
+  h5::Handle d(H5Dopen2(g.id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  const double p = h5::attr_double(d.id(), "length_scaling") + h5::attr_double(d.id(), "mass_scaling");
+  const bool time = h5::attr_string(d.id(), "VarDescription").find(" U_T") != std::string::npos;
+  if (p == 0) return v;
+  const double s = std::pow(h, p);
+  for (double& x : v)
+    if (!(time && x < 0)) x *= s;
   return v;
 }
 
