@@ -296,7 +296,7 @@ def stored_from_code(arr, hexp: float, hubble: float, keep_negative: bool = Fals
     arr = np.asarray(arr)
     if hexp == 0 or not np.issubdtype(arr.dtype, np.floating):
         return arr
-    out = (arr.astype(np.float64) * hubble**hexp).astype(arr.dtype)
+    out = (arr.astype(np.float64) / hubble ** (-hexp)).astype(arr.dtype)  # as the C++ writer
     return np.where(arr < 0, arr, out) if keep_negative else out
 
 

@@ -65,16 +65,19 @@ hid_t file_type(DiskType t) {
   return H5T_IEEE_F64LE;
 }
 
-// The stored value of a field: the internal (h-scaled) value times h^f.h, i.e.
-// physical in units of U_L, U_M, U_V (spec 1.1, section 6). Negative times
-// are "never" markers (-1) and stay as they are.
-double stored_scale(const OutputField& f, const Units& u) { return f.h == 0 ? 1.0 : std::pow(u.hubble, f.h); }
+// The stored value of a field is the internal (h-scaled) value times h^f.h,
+// i.e. physical in units of U_L, U_M, U_V (spec 1.1, section 6), computed as
+// internal / c with c = h^-f.h, the factor the reader multiplies by: then
+// write(read(stored)) gives the stored bits back, so restarting from a
+// snapshot and writing it again is bit-identical. Negative times are "never"
+// markers (-1) and stay as they are.
+double stored_divisor(const OutputField& f, const Units& u) { return f.h == 0 ? 1.0 : std::pow(u.hubble, -f.h); }
 
 template <class T>
-std::vector<T> scaled(const T* x, std::size_t n, double s, bool keep_negative) {
+std::vector<T> divided(const T* x, std::size_t n, double c, bool keep_negative) {
   std::vector<T> out(x, x + n);
   for (T& v : out)
-    if (!(keep_negative && v < 0)) v = T(v * s);
+    if (!(keep_negative && v < 0)) v = T(v / c);
   return out;
 }
 
@@ -83,7 +86,7 @@ void write_attrs(hid_t ds, const OutputField& f, const Units& units);
 void write_field(hid_t group, const OutputField& f, const ColumnBase& col, std::size_t first, std::size_t n,
                  const Units& units) {
   h5::Handle ds;
-  const double s = stored_scale(f, units);
+  const double s = stored_divisor(f, units);
   const bool keep_negative = f.unit == UnitKind::Time;
   switch (f.mem) {
     case MemType::Vec3: {
@@ -93,7 +96,7 @@ void write_field(hid_t group, const OutputField& f, const ColumnBase& col, std::
       } else {
         std::vector<Vec3> w(v.begin() + std::ptrdiff_t(first), v.begin() + std::ptrdiff_t(first + n));
         for (Vec3& x : w)
-          for (int k = 0; k < 3; ++k) x[k] *= s;
+          for (int k = 0; k < 3; ++k) x[k] /= s;
         ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 3, w.data());
       }
       break;
@@ -103,7 +106,7 @@ void write_field(hid_t group, const OutputField& f, const ColumnBase& col, std::
       if (s == 1.0) {
         ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 0, v.data() + first);
       } else {
-        const auto w = scaled(v.data() + first, n, s, keep_negative);
+        const auto w = divided(v.data() + first, n, s, keep_negative);
         ds = h5::write_dataset(group, f.name, H5T_NATIVE_DOUBLE, file_type(f.disk), n, 0, w.data());
       }
       break;
@@ -113,7 +116,7 @@ void write_field(hid_t group, const OutputField& f, const ColumnBase& col, std::
       if (s == 1.0) {
         ds = h5::write_dataset(group, f.name, H5T_NATIVE_FLOAT, file_type(f.disk), n, 0, v.data() + first);
       } else {
-        const auto w = scaled(v.data() + first, n, s, keep_negative);
+        const auto w = divided(v.data() + first, n, s, keep_negative);
         ds = h5::write_dataset(group, f.name, H5T_NATIVE_FLOAT, file_type(f.disk), n, 0, w.data());
       }
       break;

@@ -107,8 +107,10 @@ scene::LiveScene enriched_box(const std::string& name, double delay_min_gyr, dou
 
 TEST(Enrichment, ClosedBoxConservesMassAndEverySpecies) {
   const Box b = make_box(nh_at(10), 1e4);
-  double m0 = 0;  // as the run read it: the IC file stores masses in float32
-  for (double m : b.ics.mass()) m0 += double(float(m));
+  // as the run read it: the IC file stores h-free masses (m / h) in float32, read back x h
+  const double h = scene::kUnits.hubble;
+  double m0 = 0;
+  for (double m : b.ics.mass()) m0 += double(float(m / std::pow(h, 1.0))) * std::pow(h, 1.0);
   auto live = enriched_box("enrich_closed", 0.01, 0.05);
   const ParticleStore& s = live.sim->particles();
   const chemistry::ChemistryModule* chem = nullptr;

@@ -173,18 +173,21 @@ TEST(SnapshotRoundTrip, NonComovingFilesStoreHFreeValues) {
     mpsph::h5::read_dataset(g4.id(), "StellarFormationTime", H5T_NATIVE_DOUBLE, tform.data());
     mpsph::h5::read_dataset(g4.id(), "InitialMass", H5T_NATIVE_DOUBLE, m0.data());
     const mpsph::Units units;
-    const double inv_h = std::pow(h, -1.0);  // the writer's factor h^hexp
+    // the writer's internal / h^-hexp
+    const double c_len = std::pow(h, 1.0), c_rho = std::pow(h, -2.0), c_ent = std::pow(h, -2 * (1 - 5.0 / 3.0));
     for (std::size_t i = 0; i < 3; ++i) {
-      EXPECT_EQ(x[3 * i], s.pos()[i][0] * inv_h);
-      EXPECT_EQ(m[i], as_f32(s.mass()[i] * inv_h));
-      EXPECT_EQ(rho[i], as_f32(s.get<double>("Density")[i] * std::pow(h, 2.0)));
-      EXPECT_EQ(hsml[i], as_f32(s.get<double>("SmoothingLength")[i] * inv_h));
-      EXPECT_EQ(A[i], as_f32(s.get<double>("Entropy")[i] * std::pow(h, 2 * (1 - 5.0 / 3.0))));
+      EXPECT_EQ(x[3 * i], s.pos()[i][0] / c_len);
+      EXPECT_EQ(m[i], as_f32(s.mass()[i] / c_len));
+      EXPECT_EQ(rho[i], as_f32(s.get<double>("Density")[i] / c_rho));
+      EXPECT_EQ(hsml[i], as_f32(s.get<double>("SmoothingLength")[i] / c_len));
+      EXPECT_EQ(A[i], as_f32(s.get<double>("Entropy")[i] / c_ent));
       EXPECT_EQ(temp[i], as_f32(units.gas_temperature(s.get<double>("InternalEnergy")[i])));
+      EXPECT_NEAR(x[3 * i], s.pos()[i][0] / 0.7, 1e-15 * std::abs(x[3 * i]));
+      EXPECT_NEAR(rho[i], s.get<double>("Density")[i] * 0.49, 1e-7 * rho[i]);
     }
     for (std::size_t j = 0; j < 2; ++j) {
-      EXPECT_EQ(tform[j], as_f32(s.get<double>("StellarFormationTime")[j] * inv_h));
-      EXPECT_EQ(m0[j], s.get<double>("InitialMass")[j] * inv_h);
+      EXPECT_EQ(tform[j], as_f32(s.get<double>("StellarFormationTime")[j] / c_len));
+      EXPECT_EQ(m0[j], s.get<double>("InitialMass")[j] / c_len);
     }
     for (const char* name : {"Coordinates", "Masses", "Density", "Entropy", "Temperature"}) {
       auto d = mpsph::h5::Handle(H5Dopen2(g0.id(), name, H5P_DEFAULT), H5Dclose);
@@ -210,6 +213,26 @@ TEST(SnapshotRoundTrip, NonComovingFilesStoreHFreeValues) {
   for (std::size_t j = 0; j < s.n_star(); ++j)
     EXPECT_NEAR(r.get<double>("StellarFormationTime")[j], s.get<double>("StellarFormationTime")[j],
                 1.2e-7 * s.get<double>("StellarFormationTime")[j]);
+}
+
+// Restart from an h-free snapshot and write it again: the same stored bits
+// (the writer divides by the factor the reader multiplies by).
+TEST(SnapshotRoundTrip, HFreeRewriteIsBitIdentical) {
+  mpsph_test::TempDir dir;
+  ParticleStore s;
+  mpsph_test::make_snapshot_store(s);
+  mpsph::io::write_snapshot(dir / "a.hdf5", s, info_for_test(0.7));
+  ParticleStore r1, r2;
+  mpsph::io::read_snapshot(dir / "a.hdf5", r1);
+  mpsph::io::write_snapshot(dir / "b.hdf5", r1, info_for_test(0.7));
+  mpsph::io::read_snapshot(dir / "b.hdf5", r2);
+  for (const auto* c : r1.columns()) {
+    const mpsph::ColumnBase* d = nullptr;
+    for (const auto* e : r2.columns())
+      if (e->name() == c->name()) d = e;
+    ASSERT_NE(d, nullptr) << c->name();
+    EXPECT_TRUE(same_bytes(*c, *d)) << c->name();
+  }
 }
 
 // An h-free file read into a run of another h would change its particles: refused.
