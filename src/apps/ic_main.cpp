@@ -14,6 +14,7 @@
 #include "ic_writer.hpp"
 #include "mpsph/core/comm.hpp"
 #include "mpsph/core/error.hpp"
+#include "mpsph/core/params.hpp"
 
 using namespace mpsph;
 
@@ -27,9 +28,8 @@ struct Option {
 using Options = std::map<std::string, Option>;
 
 double to_double(const std::string& k, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end) throw Error("--" + k + ": '" + v + "' is not a number");
+  double x;
+  if (!parse_decimal(v, x)) throw Error("--" + k + ": '" + v + "' is not a number");
   return x;
 }
 template <class T>

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <string>
 
@@ -17,11 +18,14 @@
 namespace {
 
 const char* kUsage =
-    "usage: mpsph run PARAMFILE      run the scene the parameter file describes\n"
-    "       mpsph check PARAMFILE    validate the parameter file and its IC file, run nothing\n"
+    "usage: mpsph run [--overwrite] PARAMFILE    run the scene the parameter file describes\n"
+    "       mpsph check [--overwrite] PARAMFILE  run every check the run would (parameters, ICs, OutputDir), run nothing\n"
+    "         --overwrite: replace the outputs of an earlier run in OutputDir (otherwise such a folder is refused)\n"
     "       mpsph params [--markdown] list every parameter with type, default and meaning\n"
     "       mpsph --version | --help\n"
-    "Parallel runs: mpirun -np N mpsph run PARAMFILE\n";
+    "Parallel runs: mpirun -np N mpsph run PARAMFILE\n"
+    "Exit status: 0 done; 1 the input or the run failed (the message names file, key or particle);\n"
+    "  2 command line or parameter file; 3 internal error (a bug); 4 out of memory.\n";
 
 int run(int argc, char** argv, const mpsph::Comm& comm) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
@@ -43,19 +47,23 @@ int run(int argc, char** argv, const mpsph::Comm& comm) {
     }
     return 0;
   }
-  if ((cmd == "run" || cmd == "check") && argc == 3) {
+  const bool overwrite = argc == 4 && !std::strcmp(argv[2], "--overwrite");
+  if ((cmd == "run" || cmd == "check") && (argc == 3 || overwrite)) {
+    const char* file = argv[argc - 1];
     // Every rank parses the same file and finds the same problems: say them once.
     std::optional<mpsph::ParameterSet> parsed;
     try {
-      parsed = mpsph::ParameterSet::parse_file(argv[2], mpsph::sim::parameter_registry());
+      parsed = mpsph::ParameterSet::parse_file(file, mpsph::sim::parameter_registry());
     } catch (const mpsph::Error& e) {
       if (comm.root()) mpsph::log::rank_error(-1, e.what());
       return 2;
     }
     const mpsph::ParameterSet& params = *parsed;
-    mpsph::sim::Simulation sim(params, comm);
+    mpsph::sim::RunOptions options;
+    options.overwrite = overwrite;
+    mpsph::sim::Simulation sim(params, comm, mpsph::sim::standard_modules(), options);
     if (cmd == "check") {
-      mpsph::log::info("mpsph check: " + std::string(argv[2]) + " and its initial conditions are valid.");
+      mpsph::log::info("mpsph check: " + std::string(file) + ", its initial conditions and its output folder are valid.");
       mpsph::log::info(sim.summary());
       return 0;
     }
@@ -78,8 +86,20 @@ int main(int argc, char** argv) {
   } catch (const mpsph::Error& e) {
     mpsph::log::rank_error(comm.size() > 1 ? comm.rank() : -1, e.what());
     code = 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // (the checks should have caught it: a folder that changed under the run, a full disk)
+    mpsph::log::rank_error(comm.size() > 1 ? comm.rank() : -1, e.path1().string() + ": " + e.code().message());
+    code = 1;
+  } catch (const std::bad_alloc&) {
+    mpsph::log::rank_error(comm.size() > 1 ? comm.rank() : -1,
+                           "out of memory: the run needs more than this machine (or rank) has; use more ranks or fewer particles");
+    code = 4;
   } catch (const std::exception& e) {
-    mpsph::log::rank_error(comm.size() > 1 ? comm.rank() : -1, std::string("internal error: ") + e.what());
+    mpsph::log::rank_error(comm.size() > 1 ? comm.rank() : -1,
+                           std::string("internal error (a bug, please report it): ") + e.what());
+    code = 3;
+  } catch (...) {
+    mpsph::log::rank_error(comm.size() > 1 ? comm.rank() : -1, "internal error (a bug, please report it): unknown exception");
     code = 3;
   }
   // An error on one rank must not leave the others waiting in a collective.

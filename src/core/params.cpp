@@ -1,5 +1,6 @@
 #include "mpsph/core/params.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -24,21 +25,47 @@ const char* type_name(ParamType t) {
   return "?";
 }
 
-bool parse_double(const std::string& s, double& out) {
-  if (s.empty()) return false;
+// Only plain decimal notation: strtod would also take hex ("0x20" = 32),
+// "inf", "nan" and leading blanks, none of which a parameter file means.
+bool plain_decimal(const std::string& s, bool allow_fraction) {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  if (!allow_fraction) return digits > 0 && i == s.size();
+  if (i < s.size() && s[i] == '.')
+    for (++i; i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])); ++i) ++digits;
+  if (digits == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    std::size_t exp_digits = 0;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++exp_digits;
+    if (exp_digits == 0) return false;
+  }
+  return i == s.size();
+}
+
+}  // namespace
+
+bool parse_decimal(const std::string& s, double& out) {
+  if (!plain_decimal(s, true)) return false;
   errno = 0;
   char* end = nullptr;
   out = std::strtod(s.c_str(), &end);
+  // (ERANGE also flags underflow to a denormal or zero: 1e-400 is not 0)
   return errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
 }
 
-bool parse_long(const std::string& s, long& out) {
-  if (s.empty()) return false;
+bool parse_integer(const std::string& s, long& out) {
+  if (!plain_decimal(s, false)) return false;
   errno = 0;
   char* end = nullptr;
   out = std::strtol(s.c_str(), &end, 10);
   return errno == 0 && end == s.c_str() + s.size();
 }
+
+namespace {
 
 std::string fmt_bound(double v) {
   std::ostringstream o;
@@ -52,7 +79,7 @@ std::string validate_param_value(const ParamSpec& spec, const std::string& v) {
   switch (spec.type) {
     case ParamType::Int: {
       long x;
-      if (!parse_long(v, x)) return "'" + v + "' is not an integer";
+      if (!parse_integer(v, x)) return "'" + v + "' is not an integer";
       if (x < spec.min || x > spec.max)
         return "value " + v + " is outside the allowed range [" + fmt_bound(spec.min) + ", " +
                fmt_bound(spec.max) + "]";
@@ -60,7 +87,7 @@ std::string validate_param_value(const ParamSpec& spec, const std::string& v) {
     }
     case ParamType::Double: {
       double x;
-      if (!parse_double(v, x)) return "'" + v + "' is not a number";
+      if (!parse_decimal(v, x)) return "'" + v + "' is not a number";
       if (x < spec.min || x > spec.max)
         return "value " + v + " is outside the allowed range [" + fmt_bound(spec.min) + ", " +
                fmt_bound(spec.max) + "]";

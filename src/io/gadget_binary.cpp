@@ -17,19 +17,43 @@ namespace {
 constexpr std::uint32_t bswap(std::uint32_t v) { return __builtin_bswap32(v); }
 constexpr std::uint64_t bswap(std::uint64_t v) { return __builtin_bswap64(v); }
 
+// Byte offset of flag_entropy_instead_u in the 256-byte header (after
+// npart, massarr, time, redshift, flag_sfr, flag_feedback, npartTotal,
+// flag_cooling, num_files, BoxSize, Omega0, OmegaLambda, HubbleParam,
+// flag_stellarage, flag_metals, npartTotalHighWord).
+constexpr std::size_t kFlagEntropyOffset = 192;
+
 struct Reader {
   std::ifstream in;
   std::string name;
   bool swap = false;
+  std::uint64_t file_size = 0;
 
+  std::uint64_t remaining() {
+    const auto pos = in.tellg();
+    return pos < 0 ? 0 : file_size - std::min<std::uint64_t>(file_size, std::uint64_t(pos));
+  }
   std::uint32_t u32(const char* what) {
     std::uint32_t v;
     if (!in.read(reinterpret_cast<char*>(&v), 4)) throw Error(name + ": file ends inside the " + std::string(what) + " block");
     return swap ? bswap(v) : v;
   }
+  // The next record's length marker, without consuming it.
+  std::uint32_t peek_marker(const char* what) {
+    const auto pos = in.tellg();
+    const std::uint32_t n = u32(what);
+    in.seekg(pos);
+    return n;
+  }
   // Returns the payload of the next record and checks its trailing marker.
+  // The leading marker is checked against what is left of the file before
+  // anything is allocated (a marker of 0xFFFFFFF0 is a corrupt file, not a
+  // 4 GB block).
   std::vector<char> record(const char* what) {
     const std::uint32_t n = u32(what);
+    if (std::uint64_t(n) + 4 > remaining())
+      throw Error(name + ": " + what + " block: record marker says " + std::to_string(n) + " bytes but only " +
+                  std::to_string(remaining()) + " remain in the file (truncated or corrupt)");
     std::vector<char> buf(n);
     if (!in.read(buf.data(), n)) throw Error(name + ": file ends inside the " + std::string(what) + " block");
     if (u32(what) != n) throw Error(name + ": " + what + " block: record markers disagree (corrupt file?)");
@@ -67,6 +91,7 @@ SnapshotInfo read_gadget_binary(const std::filesystem::path& path, ParticleStore
   if (first == 256) r.swap = false;
   else if (bswap(first) == 256) r.swap = true;
   else throw Error(r.name + ": neither HDF5 nor GADGET binary format 1 (first record is not a 256-byte header)");
+  r.file_size = std::filesystem::file_size(path);
   r.in.seekg(0);
   const auto hdr = r.record("HEADER");
   std::array<std::size_t, kNumTypes> n{};
@@ -82,11 +107,24 @@ SnapshotInfo read_gadget_binary(const std::filesystem::path& path, ParticleStore
   if (r.get<std::int32_t>(hdr, 24 + 48 + 16 + 8 + 24 + 4) > 1)
     throw Error(r.name + ": multi-file GADGET binary ICs are not supported; join them or convert to HDF5");
   if (n[5] > 0) throw Error(r.name + ": particle type 5 (black holes) is not supported by mpsph");
+  if (const std::int32_t f = r.get<std::int32_t>(hdr, kFlagEntropyOffset); f != 0)
+    throw Error(r.name + ": HEADER: flag_entropy_instead_u = " + std::to_string(f) +
+                ": the U block would hold entropies, which mpsph cannot start from; write u and set the flag to 0");
+  if (ntot == 0) throw Error(r.name + ": HEADER: the particle counts are all 0 (no particles to read)");
+  // The counts against the file before anything is allocated: the POS
+  // block must hold 3 floats or doubles per particle, and be in the file.
+  if (const std::uint64_t pos_bytes = r.peek_marker("POS"); pos_bytes != ntot * 12 && pos_bytes != ntot * 24)
+    throw Error(r.name + ": HEADER counts " + std::to_string(ntot) + " particles but the POS block has " +
+                std::to_string(pos_bytes) + " bytes, not " + std::to_string(ntot * 12) + " (float) or " +
+                std::to_string(ntot * 24) + " (double)");
+  if (ntot * 12 * 2 > r.remaining())
+    throw Error(r.name + ": HEADER counts " + std::to_string(ntot) + " particles, more than the " +
+                std::to_string(r.remaining()) + " bytes after the header can hold (truncated or corrupt)");
   SnapshotInfo info;
   info.time = r.get<double>(hdr, 72);
   info.box_size = r.get<double>(hdr, 24 + 48 + 16 + 8 + 24 + 8);
 
-  store.reset(n);
+  reserve_particles(store, n, r.name);
   auto read_vec = [&](const char* what, std::vector<Vec3>& out) {
     const auto b = r.record(what);
     if (b.size() != ntot * 12 && b.size() != ntot * 24)

@@ -132,6 +132,14 @@ std::vector<std::uint64_t> attr_uints(hid_t obj, const std::string& name) {
   return v;
 }
 
+std::vector<std::int64_t> attr_ints(hid_t obj, const std::string& name) {
+  Handle a = open_attr(obj, name);
+  Handle s(H5Aget_space(a.id()), H5Sclose);
+  std::vector<std::int64_t> v(std::max<hssize_t>(1, H5Sget_simple_extent_npoints(s.id())));
+  if (H5Aread(a.id(), H5T_NATIVE_INT64, v.data()) < 0) throw Error("HDF5: cannot read attribute " + name);
+  return v;
+}
+
 std::vector<std::string> attr_names(hid_t obj) {
   std::vector<std::string> out;
   H5O_info_t info;
@@ -177,6 +185,11 @@ DatasetShape dataset_shape(hid_t parent, const std::string& name) {
   if (rank < 1 || rank > 2) throw Error(obj_name(ds.id()) + ": dataset has rank " + std::to_string(rank));
   H5Sget_simple_extent_dims(s.id(), dims, nullptr);
   return {std::size_t(dims[0]), rank == 2 ? std::size_t(dims[1]) : 0};
+}
+
+std::size_t dataset_storage_bytes(hid_t parent, const std::string& name) {
+  Handle ds(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "cannot open dataset " + name), H5Dclose);
+  return std::size_t(H5Dget_storage_size(ds.id()));
 }
 
 void read_dataset(hid_t parent, const std::string& name, hid_t mem_type, void* out) {

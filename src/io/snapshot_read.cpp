@@ -1,7 +1,10 @@
 #include <cmath>
+#include <cstdio>
+#include <new>
 #include <cstring>
 #include <fstream>
 #include <unordered_map>
+#include <unistd.h>
 
 #include "mpsph/core/error.hpp"
 #include "mpsph/io/fields.hpp"
@@ -92,6 +95,89 @@ void read_field(hid_t group, const std::string& where, const OutputField& f, Par
   }
 }
 
+std::string str(std::int64_t v) { return std::to_string(v); }
+
+// Rows of PartType<t>/Coordinates (0 if the group or dataset is absent).
+std::size_t coordinate_rows(hid_t file, const std::string& gname) {
+  if (!h5::exists(file, gname)) return 0;
+  h5::Handle g = h5::open_group(file, gname);
+  return h5::exists(g.id(), "Coordinates") ? h5::dataset_shape(g.id(), "Coordinates").n : 0;
+}
+
+// NumPart_ThisFile of one piece, every count checked against the file before
+// anything is allocated (a count of 2^64-1 or 10^11 in a small file must not
+// reach the allocator): not negative, equal to the rows of the type's
+// Coordinates, which must hold data; and a group holding particles is never
+// dropped because its count says 0.
+std::array<std::size_t, kNumTypes> piece_counts(hid_t file, hid_t hdr, const std::string& name) {
+  const auto n = h5::attr_ints(hdr, "NumPart_ThisFile");
+  if (n.size() != kNumTypes)
+    throw Error(name + ": /Header NumPart_ThisFile must have 6 entries, has " + std::to_string(n.size()));
+  std::array<std::size_t, kNumTypes> c{};
+  for (int t = 0; t < kNumTypes; ++t) {
+    const std::string key = name + ": /Header NumPart_ThisFile[" + std::to_string(t) + "] = " + str(n[t]);
+    const std::string gname = "PartType" + std::to_string(t);
+    const std::string where = name + ":/" + gname;
+    if (n[t] < 0) throw Error(key + " is negative");
+    const std::size_t rows = coordinate_rows(file, gname);
+    if (n[t] == 0 && rows > 0)
+      throw Error(where + " holds " + std::to_string(rows) + " particles but " + key +
+                  " (the group would be dropped): set the count or remove the group");
+    if (n[t] == 0) continue;
+    if (!h5::exists(file, gname)) throw Error(where + ": group missing although NumPart_ThisFile says " + str(n[t]));
+    h5::Handle g = h5::open_group(file, gname);
+    if (!h5::exists(g.id(), "Coordinates")) throw Error(where + "/Coordinates: dataset missing");
+    if (std::uint64_t(n[t]) != rows)
+      throw Error(key + " but " + where + "/Coordinates has " + std::to_string(rows) + " rows");
+    if (h5::dataset_storage_bytes(g.id(), "Coordinates") == 0)
+      throw Error(where + "/Coordinates: declares " + std::to_string(rows) + " rows but holds no data");
+    c[t] = rows;
+  }
+  return c;
+}
+
+// NumPart_Total (+ 2^32 NumPart_Total_HighWord), where given, must be the
+// sum over the pieces.
+void check_totals(hid_t hdr, const std::string& name, const std::array<std::size_t, kNumTypes>& total) {
+  if (!h5::has_attr(hdr, "NumPart_Total")) return;
+  const auto lo = h5::attr_ints(hdr, "NumPart_Total");
+  std::vector<std::int64_t> hi(kNumTypes, 0);
+  if (h5::has_attr(hdr, "NumPart_Total_HighWord")) hi = h5::attr_ints(hdr, "NumPart_Total_HighWord");
+  if (lo.size() != kNumTypes || hi.size() != kNumTypes)
+    throw Error(name + ": /Header NumPart_Total and NumPart_Total_HighWord must have 6 entries");
+  for (int t = 0; t < kNumTypes; ++t) {
+    if (lo[t] < 0 || hi[t] < 0 || lo[t] > 0xFFFFFFFFll || hi[t] > 0xFFFFFFFFll)
+      throw Error(name + ": /Header NumPart_Total[" + std::to_string(t) + "] = " + str(lo[t]) +
+                  " (HighWord " + str(hi[t]) + ") is not a 32-bit unsigned count");
+    const std::uint64_t want = std::uint64_t(lo[t]) + (std::uint64_t(hi[t]) << 32);
+    if (want != total[t])
+      throw Error(name + ": /Header NumPart_Total[" + std::to_string(t) + "] = " + std::to_string(want) +
+                  " but the file's PartType" + std::to_string(t) + " groups hold " + std::to_string(total[t]));
+  }
+}
+
+// A group's element abundances cannot be taken over (the chemistry module
+// derives them from Metallicity): rejected rather than silently dropped.
+void reject_element_groups(hid_t group, const std::string& where) {
+  for (const char* sub : {"ElementAbundance", "ElementAbundanceExtra"})
+    if (h5::exists(group, sub))
+      throw Error(where + "/" + sub + ": element abundances in initial conditions are not read (the chemistry "
+                  "module derives them from Metallicity); remove the group");
+}
+
+// An IC's SmoothingLength is not used (the density loop finds h), but a bad
+// one means a broken file: finite and > 0, or absent.
+void check_smoothing_lengths(hid_t group, const std::string& where, const ParticleStore& store,
+                             std::size_t row0, std::size_t n) {
+  if (!h5::exists(group, "SmoothingLength")) return;
+  std::vector<double> h(n);
+  read_rows(group, where, "SmoothingLength", H5T_NATIVE_DOUBLE, n, 0, h.data());
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(h[i] > 0) || !std::isfinite(h[i]))
+      throw Error(where + "/SmoothingLength: particle ID " + std::to_string(store.id()[row0 + i]) + " has h = " +
+                  std::to_string(h[i]) + " (must be finite and > 0, or the dataset absent)");
+}
+
 }  // namespace
 
 SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const ReadOptions& opt) {
@@ -113,27 +199,31 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
   std::vector<std::array<std::size_t, kNumTypes>> per_file;
   std::array<std::size_t, kNumTypes> total{};
   std::array<double, kNumTypes> mass_table{};
-  for (const auto& p : pieces) {
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const fs::path& p = pieces[k];
     h5::Handle file = h5::open_file(p.string());
     if (opt.expect_units) check_units(file.id(), p.string(), *opt.expect_units);
     h5::Handle hdr = h5::open_group(file.id(), "Header");
-    const auto n = h5::attr_uints(hdr.id(), "NumPart_ThisFile");
-    if (n.size() != kNumTypes)
-      throw Error(p.string() + ": /Header NumPart_ThisFile must have 6 entries, has " + std::to_string(n.size()));
+    if (h5::has_attr(hdr.id(), "Flag_Entropy_ICs") && h5::attr_int(hdr.id(), "Flag_Entropy_ICs") != 0)
+      throw Error(p.string() + ": /Header Flag_Entropy_ICs = " + str(h5::attr_int(hdr.id(), "Flag_Entropy_ICs")) +
+                  ": the InternalEnergy datasets would hold entropies, which mpsph cannot start from; "
+                  "write u and set the flag to 0");
     if (h5::has_attr(hdr.id(), "MassTable")) {
       const auto mt = h5::attr_doubles(hdr.id(), "MassTable");
       if (mt.size() != kNumTypes) throw Error(p.string() + ": /Header MassTable must have 6 entries");
       for (int t = 0; t < kNumTypes; ++t) mass_table[t] = mt[t];
     }
-    std::array<std::size_t, kNumTypes> c{};
-    for (int t = 0; t < kNumTypes; ++t) {
-      c[t] = n[t];
-      total[t] += n[t];
-    }
+    const std::array<std::size_t, kNumTypes> c = piece_counts(file.id(), hdr.id(), p.string());
+    for (int t = 0; t < kNumTypes; ++t) total[t] += c[t];
     per_file.push_back(c);
   }
+  {
+    h5::Handle file = h5::open_file(pieces[0].string());
+    h5::Handle hdr = h5::open_group(file.id(), "Header");
+    check_totals(hdr.id(), pieces[0].string(), total);
+  }
   if (total[5] > 0) throw Error(path.string() + ": PartType5 (black holes) is not supported by mpsph");
-  store.reset(total);
+  reserve_particles(store, total, path.string());
   if (total[0] > 0) store.add<double>("InternalEnergy", Family::Gas);
 
   std::array<std::size_t, kNumTypes> begin{};
@@ -155,12 +245,16 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
       for (const auto& f : output_fields()) {
         if (!(f.type_mask & (1u << t))) continue;
         if (!h5::exists(g.id(), f.name)) continue;
-        const bool core = f.module == "core" || f.name == "InternalEnergy";
+        // Metallicity is the initial Z of cooling and chemistry (or carried
+        // through unchanged): honoured, never dropped.
+        const bool core = f.module == "core" || f.name == "InternalEnergy" || f.name == "Metallicity";
         if (!core && !opt.read_all_fields && !store.has(f.column_name())) continue;
         ensure_column(store, f);
         const std::size_t r = f.family == Family::All ? row : f.family == Family::Gas ? row : row - star_begin;
         read_field(g.id(), where, f, store, r, n);
       }
+      if (!opt.read_all_fields) reject_element_groups(g.id(), where);
+      if (t == 0 && !store.has("SmoothingLength")) check_smoothing_lengths(g.id(), where, store, row, n);
       if (!h5::exists(g.id(), "Masses")) {
         if (mass_table[t] <= 0)
           throw Error(where + "/Masses: dataset missing and /Header MassTable[" + std::to_string(t) + "] is not > 0");
@@ -175,25 +269,79 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
   return info;
 }
 
+void reserve_particles(ParticleStore& store, const std::array<std::size_t, kNumTypes>& counts,
+                       const std::string& source) {
+  std::size_t n = 0;
+  for (std::size_t c : counts) n += c;
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double need = double(n) * kMinBytesPerParticle, have = double(pages) * double(page);
+  if (pages > 0 && page > 0 && need > have) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, ": %zu particles need at least %.3g GB of memory; this machine has %.3g GB", n,
+                  need / 1e9, have / 1e9);
+    throw Error(source + buf);
+  }
+  try {
+    store.reset(counts);
+  } catch (const std::bad_alloc&) {
+    throw Error(source + ": out of memory reserving " + std::to_string(n) + " particles");
+  }
+}
+
+namespace {
+
+// A value a float32 snapshot can hold, with room for the products the run
+// forms (|v|^2, m u): finite and |x| <= kMaxMagnitude.
+bool representable(double x) { return std::isfinite(x) && std::abs(x) <= kMaxMagnitude; }
+// A mass or energy: also positive and not so small that float32 makes it 0.
+bool positive_representable(double x) { return representable(x) && x >= kMinPositive; }
+
+std::string vec_text(const Vec3& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v[0], v[1], v[2]);
+  return buf;
+}
+
+}  // namespace
+
 void validate_particles(const ParticleStore& store, const std::string& source) {
   auto type_of = [&](std::size_t i) { return int(store.type()[i]); };
   auto where = [&](std::size_t i, const char* ds) {
     return source + ": PartType" + std::to_string(type_of(i)) + "/" + ds + ": particle ID " +
-           std::to_string(store.id()[i]) + " (index " + std::to_string(i) + ")";
+           std::to_string(store.id()[i]) + " at " + vec_text(store.pos()[i]) + " (index " + std::to_string(i) + ")";
   };
+  char range[96];
+  std::snprintf(range, sizeof range, "finite, |x| <= %g", kMaxMagnitude);
+  char prange[96];
+  std::snprintf(prange, sizeof prange, "finite, between %g and %g", kMinPositive, kMaxMagnitude);
   for (std::size_t i = 0; i < store.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
-      if (!std::isfinite(store.pos()[i][k])) throw Error(where(i, "Coordinates") + " is not finite");
-      if (!std::isfinite(store.vel()[i][k])) throw Error(where(i, "Velocities") + " is not finite");
+      if (!representable(store.pos()[i][k]))
+        throw Error(where(i, "Coordinates") + " has x = " + vec_text(store.pos()[i]) + " (must be " + range + ")");
+      if (!representable(store.vel()[i][k]))
+        throw Error(where(i, "Velocities") + " has v = " + vec_text(store.vel()[i]) + " (must be " + range + ")");
     }
-    if (!(store.mass()[i] > 0) || !std::isfinite(store.mass()[i]))
-      throw Error(where(i, "Masses") + " has mass " + std::to_string(store.mass()[i]) + " (must be > 0)");
+    if (!positive_representable(store.mass()[i]))
+      throw Error(where(i, "Masses") + " has mass " + fmt_value(store.mass()[i]) + " (must be > 0: " + prange + ")");
   }
   if (store.has("InternalEnergy")) {
     const auto& u = store.get<double>("InternalEnergy");
     for (std::size_t i = 0; i < store.n_gas(); ++i)
-      if (!(u[i] > 0) || !std::isfinite(u[i]))
-        throw Error(where(i, "InternalEnergy") + " has u = " + std::to_string(u[i]) + " (must be > 0 and finite)");
+      if (!positive_representable(u[i]))
+        throw Error(where(i, "InternalEnergy") + " has u = " + fmt_value(u[i]) + " (must be > 0: " + prange + ")");
+  }
+  if (store.has("Metallicity")) {
+    const auto& z = store.get<double>("Metallicity");
+    for (std::size_t i = 0; i < store.n_gas(); ++i)
+      if (!(z[i] >= 0 && z[i] <= 1))
+        throw Error(where(i, "Metallicity") + " has Z = " + fmt_value(z[i]) + " (a mass fraction: 0 <= Z <= 1)");
+  }
+  if (store.has("StarMetallicity")) {
+    const auto& z = store.get<double>("StarMetallicity");
+    for (std::size_t j = 0; j < store.n_star(); ++j)
+      if (!(z[j] >= 0 && z[j] <= 1))
+        throw Error(where(store.star_begin() + j, "Metallicity") + " has Z = " + fmt_value(z[j]) +
+                    " (a mass fraction: 0 <= Z <= 1)");
   }
   std::unordered_map<std::uint64_t, std::size_t> seen;
   seen.reserve(store.size());
@@ -202,6 +350,12 @@ void validate_particles(const ParticleStore& store, const std::string& source) {
     if (!fresh)
       throw Error(where(i, "ParticleIDs") + " duplicates the ID of particle index " + std::to_string(it->second));
   }
+}
+
+std::string fmt_value(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
 }
 
 SnapshotInfo read_initial_conditions(const fs::path& path, ParticleStore& store, const ReadOptions& opt) {

@@ -6,10 +6,13 @@
 #include <cstdio>
 #include <algorithm>
 #include <cctype>
+#include <limits>
+#include <optional>
 
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/log.hpp"
 #include "mpsph/domain/exchange.hpp"
+#include "mpsph/io/fields.hpp"
 #include "mpsph/io/snapshot.hpp"
 #include "mpsph/sim/simulation.hpp"
 #include "mpsph/sph/sph.hpp"
@@ -50,7 +53,49 @@ constexpr EnergyColumn kEnergyColumns[] = {
     {"injected", "energy", "%.12e", [](const Energies& e) { return e.injected; }},
     {"total+radiated-injected", "energy", "%.12e", [](const Energies& e) { return e.conserved(); }},
 };
+// Index (in the store) and value of the first particle whose value in
+// column `f` a snapshot cannot hold: not finite, or beyond float32's range
+// where the dataset is float32 (it would be written as inf).
+std::optional<std::pair<std::size_t, double>> first_unwritable(const ParticleStore& s, const OutputField& f) {
+  if (!s.has(f.column_name())) return std::nullopt;
+  const double limit = f.disk == DiskType::F32 ? double(std::numeric_limits<float>::max()) : 1e308;
+  auto bad = [&](double x) { return !std::isfinite(x) || std::abs(x) > limit; };
+  const std::size_t first = f.family == Family::All ? 0 : f.family == Family::Gas ? 0 : s.star_begin();
+  if (f.mem == MemType::Vec3) {
+    const auto& c = s.get<Vec3>(f.column_name());
+    for (std::size_t j = 0; j < c.size(); ++j)
+      for (int k = 0; k < 3; ++k)
+        if (bad(c[j][k])) return std::make_pair(first + j, c[j][k]);
+  } else if (f.mem == MemType::Double) {
+    const auto& c = s.get<double>(f.column_name());
+    for (std::size_t j = 0; j < c.size(); ++j)
+      if (bad(c[j])) return std::make_pair(first + j, c[j]);
+  } else if (f.mem == MemType::Float) {
+    const auto& c = s.get<float>(f.column_name());
+    for (std::size_t j = 0; j < c.size(); ++j)
+      if (bad(c[j])) return std::make_pair(first + j, double(c[j]));
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+// A snapshot must hold what the run computed: a value that is not finite
+// (or overflows float32) stops the run here, naming the particle, instead
+// of reaching the file as inf or NaN.
+void Simulation::check_snapshot_values(const std::vector<OutputField>& module_fields, const std::string& file) {
+  for (const std::vector<OutputField>* table : {&io::output_fields(), &module_fields})
+    for (const OutputField& f : *table) {
+      const auto bad = first_unwritable(store_, f);
+      if (!bad) continue;
+      const std::size_t i = bad->first;
+      const Vec3& x = store_.pos()[i];
+      fail("particle ID " + std::to_string(store_.id()[i]) + " (type " + std::to_string(store_.type()[i]) + ") at (" +
+           fmt("%g", x[0]) + ", " + fmt("%g", x[1]) + ", " + fmt("%g", x[2]) + "): " + f.name + " = " +
+           fmt("%g", bad->second) + " at t = " + fmt("%g", time()) + " cannot be written to " + file +
+           (std::isfinite(bad->second) ? " (beyond float32)" : " (not finite)"));
+    }
+}
 
 std::string Simulation::energy_header() const {
   std::string names = "# time", units = "# units: time=code_time";
@@ -167,6 +212,10 @@ void Simulation::write_snapshot(const std::string& label) {
     for (OutputField& f : m->output_fields()) info.module_fields.push_back(std::move(f));
   }
   info.flag_cooling = cooling_ ? 1 : 0;
+  if (label != "crash") {
+    check_snapshot_values(info.module_fields, path.string());
+    last_snapshot_time_ = time();
+  }
   if (!distributed_) {
     if (comm_.root()) io::write_snapshot(path, store_, info);
   } else if (label == "crash") {

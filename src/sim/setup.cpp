@@ -17,13 +17,17 @@
 
 namespace mpsph::sim {
 
-Simulation::Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules)
-    : params_(params), comm_(comm) {
+Simulation::Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules,
+                       const RunOptions& options)
+    : params_(params), comm_(comm), options_(options) {
   distributed_ = comm_.size() > 1;
   read_parameters();
   read_initial_conditions();
+  check_geometry();
   add_fields();
   create_modules(modules);
+  // Last of the checks: the output folder (needs the modules' log names).
+  check_output_dir(run_files(), params_.get_string("InitCondFile"), options_.overwrite, params_.where("OutputDir"));
   if (distributed_) distribute_initial_particles();
   on_store_changed();
 }
@@ -53,6 +57,47 @@ void Simulation::create_modules(const ModuleCatalog& catalog) {
   const std::size_t n_areas = distributed_ ? std::size(kAreaNames) : std::size_t(Area::domain);
   for (std::size_t k = 0; k < n_areas; ++k) timers_.area(kAreaNames[k]);
   for (const auto& m : modules_) module_area_.push_back(timers_.area(m->name()));
+}
+
+RunFiles Simulation::run_files() const {
+  RunFiles f{out_dir_, params_.get_string("SnapshotFileBase"),
+             {"info.txt", "energy.txt", "timings.txt", "domain.txt", "parameters-usedvalues"}};
+  for (const auto& m : modules_)
+    if (!m->step_columns().empty()) f.logs.push_back(m->step_log());
+  return f;
+}
+
+// What the start-up's tree builds and loops would stop on, found before any
+// work: all particles at one point, a system inside one softening length
+// (every pair softened: the gravity walk degenerates into an N^2 direct sum
+// that never ends for 10^6 particles), more neighbours wanted than there is gas.
+void Simulation::check_geometry() const {
+  const std::string ic = params_.get_string("InitCondFile");
+  Vec3 lo = store_.pos()[0], hi = lo;
+  for (const Vec3& x : store_.pos())
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], x[k]);
+      hi[k] = std::max(hi[k], x[k]);
+    }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  if (store_.size() > 1 && !(extent > 0))
+    throw Error(ic + ": all " + std::to_string(store_.size()) + " particles sit at the same point (" +
+                io::fmt_value(lo[0]) + ", " + io::fmt_value(lo[1]) + ", " + io::fmt_value(lo[2]) + ")");
+  if (gravity_on_ && store_.size() > 1) {
+    double support = 0;  // the smallest softening support of the types present
+    for (int t = 0; t < kNumTypes; ++t)
+      if (store_.count(t) > 0) {
+        const double h = gravity::spline_support(eps_type_[t]);
+        support = support > 0 ? std::min(support, h) : h;
+      }
+    if (extent < support)
+      throw Error(ic + ": the particles span " + io::fmt_value(extent) + " code lengths, less than the softening "
+                  "support " + io::fmt_value(support) + " (2.8 x the smallest SofteningComovingClass in use): every "
+                  "pair would be softened; scale the ICs or the softenings");
+  }
+  if (hydro_on_ && sph_.des_num_ngb > double(store_.n_gas()))
+    throw Error(params_.where("DesNumNgb") + ": " + io::fmt_value(sph_.des_num_ngb) + " neighbours wanted, but the "
+                "ICs hold only " + std::to_string(store_.n_gas()) + " gas particles");
 }
 
 void Simulation::on_store_changed() {
@@ -97,9 +142,7 @@ void Simulation::read_parameters() {
 
   // Segment boundaries: every snapshot time and every statistics time.
   const OutputSchedule snaps = OutputSchedule::from_params(p);
-  std::vector<double> stats;
-  if (const double ds = p.get_double("TimeBetStatistics"); ds > 0)
-    for (double t = t0 + ds; t < t1; t += ds) stats.push_back(t);
+  const std::vector<double> stats = statistics_times(p);
   std::vector<std::pair<double, bool>> all;
   for (double t : snaps.times()) all.emplace_back(t, true);
   for (double t : stats) all.emplace_back(t, false);

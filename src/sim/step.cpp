@@ -39,6 +39,10 @@ bool Simulation::step() {
   // 8. Output times are segment ends, where every particle is synchronised.
   if (ti_now_ == time::kSpan) end_segment();
   if (finished_) return false;
+  if (max_steps_ && steps_ >= max_steps_) {
+    stop_at_max_steps();
+    return false;
+  }
   // 9. New steps (criteria + limiter; woken neighbours whose shortened step
   // ends now get their forces and close it too), then open the steps.
   new_timesteps();
@@ -48,10 +52,6 @@ bool Simulation::step() {
   if (steps_ % std::uint64_t(progress_every_) == 0) write_progress_line();
   write_timings_line();
   write_domain_line();
-  if (max_steps_ && steps_ >= max_steps_) {
-    log::info("stopping after MaxSteps = " + std::to_string(max_steps_) + " steps at t = " + std::to_string(time()));
-    finished_ = true;
-  }
   return !finished_;
 }
 
@@ -78,7 +78,11 @@ void Simulation::start_up() {
   seg_ = {sync_times_[0], sync_times_[1]};
   ti_now_ = 0;
   if (comm_.root()) {
-    std::filesystem::create_directories(out_dir_);
+    // (checked in the constructor: no other run's outputs, unless --overwrite)
+    const std::vector<std::string> removed = prepare_output_dir(run_files(), options_.overwrite);
+    if (!removed.empty())
+      log::info("output folder: removed " + std::to_string(removed.size()) + " file(s) of an earlier run or killed "
+                "write (" + removed.front() + (removed.size() > 1 ? ", ..." : "") + ")");
     params_.write_used_values(out_dir_ / "parameters-usedvalues");
   }
   comm_.barrier();  // the folder exists before any rank writes into it
@@ -587,12 +591,39 @@ void Simulation::end_segment() {
   for (std::size_t i = 0; i < store_.size(); ++i) (*ti_begin_)[i] = 0;
 }
 
+// MaxSteps ends the run between output times, with a final snapshot at the
+// current time (unless one was just written). Particles in the middle of
+// their steps carry the mid-step velocity of the kick scheme; the snapshot
+// gets each one's velocity predicted to now (as the drift predicts the gas's),
+// then the kicked ones are put back.
+void Simulation::stop_at_max_steps() {
+  finished_ = true;
+  log::info("stopping after MaxSteps = " + std::to_string(max_steps_) + " steps at t = " + std::to_string(time()));
+  const double t = time();
+  if (!(std::abs(t - last_snapshot_time_) <= 1e-12 * std::max(1.0, std::abs(t)))) {
+    std::vector<char> closed(store_.size(), 0);  // steps that ended now: v is already v(t)
+    for (std::size_t i : active_) closed[i] = 1;
+    auto& vel = store_.vel();
+    const std::vector<Vec3> kicked = vel;
+    const auto& acc = *col_.acc;
+    for (std::size_t i = 0; i < store_.size(); ++i)
+      if (!closed[i])
+        for (int k = 0; k < 3; ++k) vel[i][k] += acc[i][k] * (t - step_mid_time(i));
+    write_snapshot("");
+    vel = kicked;
+  }
+  write_progress_line();
+  write_timings_line();
+}
+
 void Simulation::check_finite() {
   const auto& pos = store_.pos();
   const auto& vel = store_.vel();
   for (std::size_t i : active_) {
     bool ok = true;
-    for (int k = 0; k < 3; ++k) ok = ok && std::isfinite(pos[i][k]) && std::isfinite(vel[i][k]);
+    const auto& acc = *col_.acc;
+    for (int k = 0; k < 3; ++k)
+      ok = ok && std::isfinite(pos[i][k]) && std::isfinite(vel[i][k]) && std::isfinite(acc[i][k]);
     if (hydro_on_ && i < store_.n_gas()) {
       const double a = (*col_.entropy)[i];
       ok = ok && std::isfinite(a) && a > 0;
@@ -600,7 +631,9 @@ void Simulation::check_finite() {
     if (!ok) {
       std::string state = "x = (" + std::to_string(pos[i][0]) + ", " + std::to_string(pos[i][1]) + ", " +
                           std::to_string(pos[i][2]) + "), v = (" + std::to_string(vel[i][0]) + ", " +
-                          std::to_string(vel[i][1]) + ", " + std::to_string(vel[i][2]) + ")";
+                          std::to_string(vel[i][1]) + ", " + std::to_string(vel[i][2]) + "), a = (" +
+                          std::to_string((*col_.acc)[i][0]) + ", " + std::to_string((*col_.acc)[i][1]) + ", " +
+                          std::to_string((*col_.acc)[i][2]) + ")";
       if (hydro_on_ && i < store_.n_gas())
         state += ", A = " + std::to_string((*col_.entropy)[i]) + ", rho = " + std::to_string((*col_.density)[i]) +
                  ", h = " + std::to_string((*col_.hsml)[i]);

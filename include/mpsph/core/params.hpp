@@ -117,6 +117,12 @@ inline ParamSpec choice(const char* name, const char* def, std::vector<std::stri
 
 }  // namespace param
 
+// Strict number syntax shared by parameter files, output lists and the
+// command lines: plain decimal only (no hex, inf, nan, blanks or trailing
+// characters), finite, no overflow. False if `s` is not such a number.
+bool parse_decimal(const std::string& s, double& out);
+bool parse_integer(const std::string& s, long& out);
+
 // Validates one textual value against its spec; returns an error text or "".
 std::string validate_param_value(const ParamSpec& spec, const std::string& value);
 

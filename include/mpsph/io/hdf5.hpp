@@ -61,6 +61,9 @@ std::int64_t attr_int(hid_t obj, const std::string& name);
 std::string attr_string(hid_t obj, const std::string& name);
 std::vector<double> attr_doubles(hid_t obj, const std::string& name);
 std::vector<std::uint64_t> attr_uints(hid_t obj, const std::string& name);
+// Signed, so that a count stored as -5 reads as -5, not as 0 (HDF5 clips
+// negative values converted to unsigned); 2^64-1 reads as 2^63-1.
+std::vector<std::int64_t> attr_ints(hid_t obj, const std::string& name);
 std::vector<std::string> attr_names(hid_t obj);
 
 // Chunked 1-D (cols = 0) or 2-D (n, cols) dataset of `mem_type` values stored
@@ -71,6 +74,8 @@ struct DatasetShape {
   std::size_t n = 0, cols = 0;  // cols = 0 for 1-D
 };
 DatasetShape dataset_shape(hid_t parent, const std::string& name);
+// Bytes the dataset occupies in the file (0 if never written).
+std::size_t dataset_storage_bytes(hid_t parent, const std::string& name);
 // Reads the whole dataset converted to mem_type (HDF5 converts float<->double).
 void read_dataset(hid_t parent, const std::string& name, hid_t mem_type, void* out);
 

@@ -50,6 +50,26 @@ SnapshotInfo read_gadget_binary(const std::filesystem::path& path, ParticleStore
 SnapshotInfo read_initial_conditions(const std::filesystem::path& path, ParticleStore& store,
                                      const ReadOptions& opt = {});
 
+// Value ranges of particle data read or written (docs/ics.md): every
+// coordinate, velocity, mass and energy finite with |x| <= kMaxMagnitude,
+// masses and energies >= kMinPositive, so that float32 snapshots hold them
+// and the products a step forms stay finite.
+inline constexpr double kMaxMagnitude = 1e37;
+inline constexpr double kMinPositive = 1e-37;
+
+// The least memory one particle takes in a run (position, velocity, mass,
+// ID, type, time bin, acceleration and the tree): counts whose minimum does
+// not fit in the machine's memory are refused before anything is reserved.
+inline constexpr double kMinBytesPerParticle = 128;
+
+// store.reset(counts), refused with a message naming `source` when the
+// machine cannot hold that many particles.
+void reserve_particles(ParticleStore& store, const std::array<std::size_t, kNumTypes>& counts,
+                       const std::string& source);
+
+// "%g" of a value, for messages.
+std::string fmt_value(double x);
+
 // Checks that `store` holds a valid particle set (the same checks as reading);
 // `source` names it in messages.
 void validate_particles(const ParticleStore& store, const std::string& source);

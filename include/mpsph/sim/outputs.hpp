@@ -12,6 +12,15 @@
 
 namespace mpsph::sim {
 
+// The most output times a run may have (snapshots, and statistics lines
+// separately): each is a segment end at which every particle is
+// synchronised, so more would be a mistake (TimeBetStatistics 1e-7) that
+// runs for days. Checked before any list is built (docs/parameters.md).
+inline constexpr std::size_t kMaxOutputTimes = 10000;
+
+// "%g" of a time, for messages.
+std::string fmt_time(double t);
+
 // Output times from OutputListFilename or from TimeOfFirstSnapshot +
 // k TimeBetSnapshot; the end time is always an output.
 class OutputSchedule {
@@ -30,6 +39,9 @@ class OutputSchedule {
   std::vector<double> times_;
   std::size_t next_ = 0;
 };
+
+// TimeBegin + k TimeBetStatistics before TimeMax (empty if the interval is 0).
+std::vector<double> statistics_times(const ParameterSet& p);
 
 // A text log with a header line, written by rank 0 only, flushed every line
 // so that nothing is lost when a run is killed.

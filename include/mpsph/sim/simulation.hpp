@@ -25,6 +25,7 @@
 #include "mpsph/gravity/gravity.hpp"
 #include "mpsph/sim/modules.hpp"
 #include "mpsph/sph/density.hpp"
+#include "mpsph/sim/output_dir.hpp"
 #include "mpsph/sim/outputs.hpp"
 #include "mpsph/sph/decoupling.hpp"
 #include "mpsph/sph/params.hpp"
@@ -78,12 +79,21 @@ enum class Area { tree, gravity, sph_density, sph_force, kick, drift, timesteps,
 inline constexpr const char* kAreaNames[] = {"tree", "gravity", "sph_density", "sph_force", "kick", "drift",
                                              "timesteps", "io", "domain", "communication", "imbalance"};
 
+// How a run may treat what it finds (the command line's switches).
+struct RunOptions {
+  // Replace the outputs of an earlier run in OutputDir (mpsph run --overwrite).
+  bool overwrite = false;
+};
+
 class Simulation final : private RunAccess {
  public:
   // Reads the ICs and sets up every module the parameters enable; throws
-  // mpsph::Error for inconsistent input before any work is done. `modules`
-  // must be the catalogue the parameters were parsed with.
-  Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules = standard_modules());
+  // mpsph::Error for inconsistent input before any work is done, including
+  // everything the start would find wrong (OutputDir, geometry), so that a
+  // Simulation that was constructed starts. `modules` must be the catalogue
+  // the parameters were parsed with.
+  Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules = standard_modules(),
+             const RunOptions& options = {});
 
   // Runs to TimeMax (or MaxSteps), writing snapshots and logs.
   void run();
@@ -129,6 +139,8 @@ class Simulation final : private RunAccess {
   void read_initial_conditions();
   void add_fields();
   void create_modules(const ModuleCatalog& catalog);
+  void check_geometry() const;
+  RunFiles run_files() const;  // what the run writes into OutputDir
   // the step's pieces (step.cpp)
   void start_up();
   void close_active_steps();
@@ -186,7 +198,11 @@ class Simulation final : private RunAccess {
   std::optional<std::size_t> owned(std::size_t w) const;
   void apply_timestep_limiter();
   void end_segment();
+  void stop_at_max_steps();
   void check_finite();
+  // Every value a snapshot would write is finite and fits its disk type;
+  // otherwise the run fails naming the particle, before writing.
+  void check_snapshot_values(const std::vector<OutputField>& module_fields, const std::string& file);
   // outputs (output_step.cpp)
   void write_snapshot(const std::string& name);
   void write_energy_line();
@@ -236,6 +252,7 @@ class Simulation final : private RunAccess {
   bool trees_built_ = false;
   Timers timers_;
   std::filesystem::path out_dir_;
+  RunOptions options_;
 
   // enabled modules: the Simulation's own parts, and the contract's modules
   // (in catalogue order; typed pointers to those the step calls by name)
@@ -307,6 +324,7 @@ class Simulation final : private RunAccess {
   std::uint64_t n_woken_ = 0;
   bool started_ = false, finished_ = false;
   int snapshot_number_ = 0;
+  double last_snapshot_time_ = -std::numeric_limits<double>::infinity();
   double wall_start_ = 0.0;
   long progress_every_ = 1;
 
