@@ -17,9 +17,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// More pieces than any machine's file system wants in one folder.
+constexpr std::int64_t kMaxSnapshotPieces = 65536;
+
 // The files of one snapshot: `x.hdf5`, or `x.0.hdf5 … x.(k-1).hdf5`.
-std::vector<fs::path> snapshot_pieces(const fs::path& path, int num_files) {
-  if (num_files <= 1) return {path};
+std::vector<fs::path> snapshot_pieces(const fs::path& path, std::int64_t num_files) {
+  // (checked before the list is built: 2^31 pieces would exhaust memory)
+  if (num_files < 1 || num_files > kMaxSnapshotPieces)
+    throw Error(path.string() + ": /Header NumFilesPerSnapshot = " + std::to_string(num_files) + " is not in [1, " +
+                std::to_string(kMaxSnapshotPieces) + "]");
+  if (num_files == 1) return {path};
   const std::string s = path.string();
   const std::string tail = ".0.hdf5";
   if (s.size() < tail.size() || s.compare(s.size() - tail.size(), tail.size(), tail) != 0)
@@ -27,7 +34,12 @@ std::vector<fs::path> snapshot_pieces(const fs::path& path, int num_files) {
                 ", so name the first piece (…" + tail + ")");
   const std::string stem = s.substr(0, s.size() - tail.size());
   std::vector<fs::path> out;
-  for (int i = 0; i < num_files; ++i) out.emplace_back(stem + "." + std::to_string(i) + ".hdf5");
+  for (std::int64_t i = 0; i < num_files; ++i) {
+    out.emplace_back(stem + "." + std::to_string(i) + ".hdf5");
+    if (!fs::exists(out.back()))
+      throw Error(s + ": header says NumFilesPerSnapshot = " + std::to_string(num_files) + " but piece " +
+                  out.back().string() + " does not exist");
+  }
   return out;
 }
 
@@ -188,8 +200,8 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
     h5::Handle file = h5::open_file(path.string());
     if (!h5::exists(file.id(), "Header")) throw Error(path.string() + ": no /Header group (not a GADGET HDF5 file)");
     h5::Handle hdr = h5::open_group(file.id(), "Header");
-    const int nfiles = h5::has_attr(hdr.id(), "NumFilesPerSnapshot")
-                           ? int(h5::attr_int(hdr.id(), "NumFilesPerSnapshot")) : 1;
+    const std::int64_t nfiles = h5::has_attr(hdr.id(), "NumFilesPerSnapshot")
+                                    ? h5::attr_int(hdr.id(), "NumFilesPerSnapshot") : 1;
     pieces = snapshot_pieces(path, nfiles);
     info.time = h5::has_attr(hdr.id(), "Time") ? h5::attr_double(hdr.id(), "Time") : 0.0;
     info.box_size = h5::has_attr(hdr.id(), "BoxSize") ? h5::attr_double(hdr.id(), "BoxSize") : 0.0;

@@ -17,15 +17,15 @@ void declare_simulation_parameters(ParameterRegistry& r) {
   using P = ParamType;
   // --- files and outputs
   r.add(text("InitCondFile", P::Path, std::nullopt, "initial conditions (HDF5, or GADGET-2 binary format 1)", "files"));
-  r.add(text("OutputDir", P::Path, std::nullopt, "folder for snapshots and logs (created if missing)", "files"));
+  r.add(text("OutputDir", P::Path, std::nullopt, "folder for snapshots and logs (created if missing; one holding another run's outputs is refused unless mpsph run --overwrite, docs/running.md)", "files"));
   r.add(text("SnapshotFileBase", P::String, std::string("snapshot"), "snapshot file name prefix (no '.')", "files"));
   r.add(integer("NumFilesPerSnapshot", "1", 1, 1, "files per snapshot (only 1 until multi-file output exists)", "files"));
   r.add(flag("OutputListOn", "0", "take snapshot times from OutputListFilename instead of a fixed interval", "files"));
   r.add(text("OutputListFilename", P::Path, std::string(""), "file with one output time per line", "files"));
   r.add(dbl("TimeOfFirstSnapshot", std::string("0"), 0, kInf, "code time", "time of the first snapshot", "files"));
-  r.add(dbl("TimeBetSnapshot", std::string("0"), 0, kInf, "code time", "interval between snapshots (0: only first and last)", "files"));
+  r.add(dbl("TimeBetSnapshot", std::string("0"), 0, kInf, "code time", "interval between snapshots (0: only first and last; at most 10000 snapshot times)", "files"));
   r.add(integer("ProgressEvery", "1", 1, 1e9, "print a progress line every this many steps", "files"));
-  r.add(dbl("TimeBetStatistics", std::string("0"), 0, kInf, "code time", "interval of energy.txt lines (0: at snapshots only)", "files"));
+  r.add(dbl("TimeBetStatistics", std::string("0"), 0, kInf, "code time", "interval of energy.txt lines (0: at snapshots only; at most 10000 statistics times)", "files"));
   // --- time integration
   r.add(dbl("TimeBegin", std::string("0"), 0, kInf, "code time", "start time", "time"));
   r.add(dbl("TimeMax", std::nullopt, 0, kInf, "code time", "end time", "time"));
@@ -34,7 +34,7 @@ void declare_simulation_parameters(ParameterRegistry& r) {
   r.add(dbl("ErrTolIntAccuracy", std::string("0.025"), 1e-6, 1, "", "eta in dt = sqrt(2 eta eps / |a|)", "time"));
   r.add(dbl("CourantFac", std::string("0.15"), 1e-4, 1, "", "Courant factor of the hydro timestep", "time"));
   r.add(flag("TimestepLimiter", "1", "Saitoh & Makino limiter: no particle's step more than 4x its neighbours'", "time"));
-  r.add(integer("MaxSteps", "0", 0, 1e12, "stop after this many steps (0: no limit)", "time"));
+  r.add(integer("MaxSteps", "0", 0, 1e12, "stop after this many steps, with a final snapshot (0: no limit)", "time"));
   // --- units and cosmology
   r.add(dbl("UnitLength_in_cm", std::string("3.085678e21"), 1e-300, kInf, "cm", "internal length unit", "units"));
   r.add(dbl("UnitMass_in_g", std::string("1.989e43"), 1e-300, kInf, "g", "internal mass unit", "units"));

@@ -191,6 +191,16 @@ def _(d):
         f["PartType1"].create_dataset("Coordinates", shape=(10**9, 3), dtype="f8", chunks=(65536, 3))
 
 
+@case("h5_num_files_2pow31", 1, r"ics\.hdf5: /Header NumFilesPerSnapshot = 2147483647 is not in \[1, 65536\]")
+def _(d):
+    write_hdf5(d / "ics.hdf5", header={"NumFilesPerSnapshot": np.int32(2**31 - 1)})
+
+
+@case("h5_num_files_negative", 1, r"ics\.hdf5: /Header NumFilesPerSnapshot = -3 is not in \[1, 65536\]")
+def _(d):
+    write_hdf5(d / "ics.hdf5", header={"NumFilesPerSnapshot": np.int32(-3)})
+
+
 @case("h5_smoothing_length_nan", 1, r"PartType0/SmoothingLength: particle ID 4 has h = nan \(must be finite and > 0")
 def _(d):
     h = np.full(N_GAS, 0.1)

@@ -114,6 +114,31 @@ TEST(ParameterFile, MalformedNumbersAreRejected) {
   EXPECT_TRUE(contains(e, "run.param:2: Ratio:")) << e;
 }
 
+// strtod and strtol take more than a parameter file means: hex ("0x20" is
+// 32 to strtod), inf, nan, exponent-less "1e", values that over- or underflow.
+TEST(ParameterFile, OnlyPlainDecimalNumbersAreAccepted) {
+  const auto reg = small_registry();
+  for (const char* bad : {"0x20", "0X1p-2", "inf", "-infinity", "nan", "1e", "1e+", ".", "+", "0.3 x", "1e400",
+                          "1e-400", "0.5abc"}) {
+    const std::string e = parse_error(std::string("InputFile a\nRatio ") + bad + "\n", reg);
+    EXPECT_TRUE(contains(e, "run.param:2: Ratio:")) << bad << ": " << e;
+  }
+  for (const char* bad : {"0x8", "010x", "5abc", "+", "-", "1e3", "99999999999999999999"}) {
+    const std::string e = parse_error(std::string("InputFile a\nNumThings ") + bad + "\n", reg);
+    EXPECT_TRUE(contains(e, "run.param:2: NumThings:")) << bad << ": " << e;
+  }
+  for (const char* good : {"0.5", ".5", "5e-1", "+0.5", "0.5E0", "50.e-2"}) {
+    double x = 0;
+    EXPECT_TRUE(mpsph::parse_decimal(good, x)) << good;
+    EXPECT_DOUBLE_EQ(x, 0.5) << good;
+  }
+  long n = 0;
+  EXPECT_TRUE(mpsph::parse_integer("+7", n));
+  EXPECT_EQ(n, 7);
+  EXPECT_TRUE(mpsph::parse_integer("007", n));
+  EXPECT_EQ(n, 7);
+}
+
 TEST(ParameterFile, OutOfRangeValuesAreRejectedAndBoundsInclusive) {
   const auto reg = small_registry();
   std::string e = parse_error("InputFile a\nNumThings 11\n", reg);

@@ -177,3 +177,75 @@ TEST(BadInitialConditions, MissingFileAndNonHdf5File) {
 }
 
 }  // namespace
+
+namespace {
+
+// Rewrites /Header NumPart_ThisFile with `counts` stored as `type`.
+template <class T>
+void set_counts(const fs::path& f, const std::array<T, 6>& counts, hid_t type) {
+  auto h = open_rw(f);
+  auto hdr = mpsph::h5::open_group(h.id(), "Header");
+  H5Adelete(hdr.id(), "NumPart_ThisFile");
+  hsize_t six = 6;
+  mpsph::h5::Handle space(H5Screate_simple(1, &six, nullptr), H5Sclose);
+  mpsph::h5::Handle a(H5Acreate2(hdr.id(), "NumPart_ThisFile", type, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  H5Awrite(a.id(), type, counts.data());
+}
+
+}  // namespace
+
+// Issue 21: a count of 2^64-1 was trusted (SIGSEGV), -5 read as 0.
+TEST(BadInitialConditions, HeaderCountsAreCheckedAgainstTheDatasets) {
+  mpsph_test::TempDir dir;
+  mpsph::ParticleStore s;
+  mpsph_test::make_snapshot_store(s);
+  const auto f = dir / "ic.hdf5";
+  mpsph::io::write_snapshot(f, s, {});
+  set_counts<std::uint64_t>(f, {~std::uint64_t(0), 4, 0, 0, 2, 0}, H5T_NATIVE_UINT64);
+  std::string e = read_error(f);
+  EXPECT_TRUE(contains(e, "NumPart_ThisFile[0] = 9223372036854775807 but " + f.string() +
+                              ":/PartType0/Coordinates has 3 rows")) << e;
+  set_counts<std::int32_t>(f, {3, -5, 0, 0, 2, 0}, H5T_NATIVE_INT32);
+  e = read_error(f);
+  EXPECT_TRUE(contains(e, "NumPart_ThisFile[1] = -5 is negative")) << e;
+  // A group with particles but a count of 0 would be dropped.
+  set_counts<std::int32_t>(f, {3, 4, 0, 0, 0, 0}, H5T_NATIVE_INT32);
+  e = read_error(f);
+  EXPECT_TRUE(contains(e, f.string() + ":/PartType4 holds 2 particles but")) << e;
+}
+
+TEST(BadInitialConditions, MetallicityIsReadAndRangeChecked) {
+  mpsph_test::TempDir dir;
+  mpsph::ParticleStore s;
+  mpsph_test::make_snapshot_store(s);
+  auto& z = s.add<double>("Metallicity", mpsph::Family::Gas);
+  std::fill(z.begin(), z.end(), 0.02);
+  const auto f = dir / "ic.hdf5";
+  mpsph::io::write_snapshot(f, s, {});
+  mpsph::io::ReadOptions ic;
+  ic.read_all_fields = false;  // as the Simulation reads ICs
+  mpsph::ParticleStore r;
+  mpsph::io::read_snapshot(f, r, ic);
+  ASSERT_TRUE(r.has("Metallicity"));
+  EXPECT_FLOAT_EQ(float(r.get<double>("Metallicity")[1]), 0.02f);
+  z[1] = 5.0;
+  mpsph::io::write_snapshot(f, s, {});
+  const std::string e = read_error(f, ic);
+  EXPECT_TRUE(contains(e, "PartType0/Metallicity: particle ID 12 at (")) << e;
+  EXPECT_TRUE(contains(e, "has Z = 5")) << e;
+}
+
+TEST(BadInitialConditions, ValuesBeyondFloat32AreRejected) {
+  mpsph::ParticleStore s;
+  mpsph_test::make_snapshot_store(s);
+  s.vel()[4][2] = 1e300;  // type 1, ID 15
+  // (written as float32 this would already be inf: check the store itself)
+  const std::string where = "store";
+  try {
+    mpsph::io::validate_particles(s, where);
+    ADD_FAILURE() << "1e300 accepted";
+  } catch (const mpsph::Error& e) {
+    EXPECT_TRUE(contains(e.what(), "store: PartType1/Velocities: particle ID 15 at (")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "must be finite, |x| <= 1e+37")) << e.what();
+  }
+}

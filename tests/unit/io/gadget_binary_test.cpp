@@ -218,3 +218,65 @@ TEST(GadgetBinary, InvalidParticleDataIsValidatedLikeHdf5) {
 }
 
 }  // namespace
+
+namespace {
+std::string binary_error(const fs::path& f) {
+  mpsph::ParticleStore s;
+  try {
+    mpsph::io::read_gadget_binary(f, s);
+  } catch (const mpsph::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// Issue 21: read_vec divided by ntot * 3 (SIGFPE) when every count was 0.
+TEST(GadgetBinary, ZeroParticlesIsAnErrorNotADivisionByZero) {
+  mpsph_test::TempDir dir;
+  BinaryWriter w(false);
+  std::vector<char> h(256, 0);
+  const std::int32_t one = 1;
+  std::memcpy(h.data() + 124, &one, 4);  // num_files
+  w.record(h);
+  const auto f = dir / "empty.gadget";
+  write_bytes(f, w.bytes());
+  const std::string e = binary_error(f);
+  EXPECT_NE(e.find(f.string() + ": HEADER: the particle counts are all 0"), std::string::npos) << e;
+}
+
+// Counts and record markers are checked against the file before anything is
+// allocated: a marker of 0xFFFFFFF0 or 2^31 particles in a small file gave
+// std::bad_alloc.
+TEST(GadgetBinary, CountsAndMarkersBeyondTheFileAreRejectedBeforeAllocation) {
+  mpsph_test::TempDir dir;
+  const TinyIc ic;
+  auto bytes = encode(ic, false);
+  const std::uint32_t huge = 0xFFFFFFF0u;
+  const std::size_t vel_marker = 264 + 4 + 5 * 12 + 4;
+  std::memcpy(bytes.data() + vel_marker, &huge, 4);
+  const auto f = dir / "marker.gadget";
+  write_bytes(f, bytes);
+  std::string e = binary_error(f);
+  EXPECT_NE(e.find("VEL block: record marker says 4294967280 bytes but only"), std::string::npos) << e;
+
+  bytes = encode(ic, false);
+  const std::int32_t many = 0x7FFFFFFF - 3;
+  std::memcpy(bytes.data() + 4 + 4, &many, 4);  // npart[1]
+  const auto g = dir / "counts.gadget";
+  write_bytes(g, bytes);
+  e = binary_error(g);
+  EXPECT_NE(e.find("HEADER counts 2147483647 particles but the POS block has 60 bytes"), std::string::npos) << e;
+}
+
+TEST(GadgetBinary, EntropyInsteadOfUIsRejected) {
+  mpsph_test::TempDir dir;
+  const TinyIc ic;
+  auto bytes = encode(ic, false);
+  const std::int32_t flag = 1;
+  std::memcpy(bytes.data() + 4 + 192, &flag, 4);
+  const auto f = dir / "entropy.gadget";
+  write_bytes(f, bytes);
+  const std::string e = binary_error(f);
+  EXPECT_NE(e.find("flag_entropy_instead_u = 1"), std::string::npos) << e;
+}
