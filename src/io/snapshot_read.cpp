@@ -178,16 +178,17 @@ void reject_element_groups(hid_t group, const std::string& where) {
 }
 
 // An IC's SmoothingLength is not used (the density loop finds h), but a bad
-// one means a broken file: finite and > 0, or absent.
+// one means a broken file: finite and > 0, or 0 (not set, as writers that
+// leave h to the code write it), or absent.
 void check_smoothing_lengths(hid_t group, const std::string& where, const ParticleStore& store,
                              std::size_t row0, std::size_t n) {
   if (!h5::exists(group, "SmoothingLength")) return;
   std::vector<double> h(n);
   read_rows(group, where, "SmoothingLength", H5T_NATIVE_DOUBLE, n, 0, h.data());
   for (std::size_t i = 0; i < n; ++i)
-    if (!(h[i] > 0) || !std::isfinite(h[i]))
+    if (!(h[i] >= 0) || !std::isfinite(h[i]))
       throw Error(where + "/SmoothingLength: particle ID " + std::to_string(store.id()[row0 + i]) + " has h = " +
-                  std::to_string(h[i]) + " (must be finite and > 0, or the dataset absent)");
+                  std::to_string(h[i]) + " (must be finite and > 0, 0 for not set, or the dataset absent)");
 }
 
 }  // namespace

@@ -27,7 +27,10 @@ Simulation::Simulation(const ParameterSet& params, const Comm& comm, const Modul
   add_fields();
   create_modules(modules);
   // Last of the checks: the output folder (needs the modules' log names).
-  check_output_dir(run_files(), params_.get_string("InitCondFile"), options_.overwrite, params_.where("OutputDir"));
+  // Rank 0 alone: it alone writes there, and may already have started to
+  // while another rank would still be looking (its error aborts them all).
+  if (comm_.root())
+    check_output_dir(run_files(), params_.get_string("InitCondFile"), options_.overwrite, params_.where("OutputDir"));
   if (distributed_) distribute_initial_particles();
   on_store_changed();
 }
@@ -94,6 +97,20 @@ void Simulation::check_geometry() const {
       throw Error(ic + ": the particles span " + io::fmt_value(extent) + " code lengths, less than the softening "
                   "support " + io::fmt_value(support) + " (2.8 x the smallest SofteningComovingClass in use): every "
                   "pair would be softened; scale the ICs or the softenings");
+  }
+  if (hydro_on_ && sph_.min_hsml > 0 && store_.n_gas() > 1) {
+    // (a floor on h above the gas's extent makes every pair neighbours: N^2 loops)
+    Vec3 glo = store_.pos()[0], ghi = glo;
+    for (std::size_t i = 0; i < store_.n_gas(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        glo[k] = std::min(glo[k], store_.pos()[i][k]);
+        ghi[k] = std::max(ghi[k], store_.pos()[i][k]);
+      }
+    const double gas_extent = std::max({ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]});
+    if (gas_extent < sph_.min_hsml)
+      throw Error(params_.where("MinGasHsmlFractional") + ": the smallest smoothing length " +
+                  io::fmt_value(sph_.min_hsml) + " exceeds the extent of the gas (" + io::fmt_value(gas_extent) +
+                  "): every gas particle would be every other's neighbour");
   }
   if (hydro_on_ && sph_.des_num_ngb > double(store_.n_gas()))
     throw Error(params_.where("DesNumNgb") + ": " + io::fmt_value(sph_.des_num_ngb) + " neighbours wanted, but the "

@@ -458,6 +458,14 @@ def _(d):
     write_hdf5(d / "ics.hdf5", a)
 
 
+@case("geo_gas_inside_the_smallest_smoothing_length", 1, r"p\.param:\d+: MinGasHsmlFractional: the smallest "
+      r"smoothing length 0\.5 exceeds the extent of the gas", keys={"GravityOn": "0", "MinGasHsmlFractional": "10"})
+def _(d):
+    a = scene_arrays()
+    a["pos"] *= 0.01
+    write_hdf5(d / "ics.hdf5", a)
+
+
 @case("geo_all_at_one_point", 1, r"ics\.hdf5: all 200 particles sit at the same point \(0\.5, 0\.5, 0\.5\)")
 def _(d):
     a = scene_arrays()

@@ -178,17 +178,19 @@ case $case_name in
     ;;
 
   error_on_rank_2)
-    # A lone gas particle finds no SPH neighbours; the decomposition puts it
-    # on rank 2 of 4. The run must end quickly with rank 2's message.
+    # The clump of a heavy particle needs steps below MinSizeTimestep, the
+    # others do not; the decomposition puts it on rank 2 of 4. The run must
+    # end quickly with rank 2's message.
     "$tool" clusters ic.hdf5 64
-    param p ic.hdf5 out "TimeMax 0.01" "SofteningComovingClass0 0.01" "SofteningComovingClass1 0.01" "HubbleParam 1"
+    param p ic.hdf5 out "TimeMax 0.01" "SofteningComovingClass0 0.01" "SofteningComovingClass1 0.01" "HubbleParam 1" \
+      "MinSizeTimestep 4e-6"
     start=$(date +%s)
     if timeout 60 mpirun --oversubscribe -np 4 "$mpsph" run p > p.log 2>&1; then
       echo "the run should have failed"; cat p.log; exit 1
     fi
     elapsed=$(( $(date +%s) - start ))
     cat p.log | head -20
-    grep -q "error on rank 2: SPH density" p.log
+    grep -q "error on rank 2: particle ID .* below MinSizeTimestep" p.log
     if grep -q "error on rank [013]" p.log; then echo "another rank reported an error"; exit 1; fi
     [ "$elapsed" -lt 20 ] || { echo "took $elapsed s"; exit 1; }
     ;;

@@ -4,8 +4,8 @@
 //   mpi_tool core A.hdf5 B.hdf5               positions, velocities, masses, IDs equal; u to 1e-12
 //   mpi_tool momentum A.hdf5 B.hdf5 TOL      total momentum agrees to TOL of sum m |v|
 //   mpi_tool energy A/energy.txt B/energy.txt TOL   last lines: total energy agrees to TOL relative
-//   mpi_tool clusters OUT.hdf5 N             8 clumps of N particles, one per octant, with one lone
-//                                            gas particle in the clump that is third in curve order
+//   mpi_tool clusters OUT.hdf5 N             8 clumps of N particles, one per octant, with one
+//                                            heavy particle in the clump that is third in curve order
 //   mpi_tool moved DOMAIN.txt                every step moved particles between ranks
 // Reading a snapshot written by N ranks here is itself the "reads on one
 // rank" check.
@@ -174,17 +174,19 @@ int clusters(const std::string& out, std::size_t n) {
       lone_octant = o;
   std::uint64_t id = 1;
   auto& dm = ic.types[1];
-  auto& gas = ic.types[0];
   for (int o = 0; o < 8; ++o) {
     const Vec3 c{o & 1 ? 1.0 : -1.0, (o >> 1) & 1 ? 1.0 : -1.0, (o >> 2) & 1 ? 1.0 : -1.0};
     for (std::size_t k = 0; k < n; ++k) {
       Vec3 x{c[0] + u(rng), c[1] + u(rng), c[2] + u(rng)};
       if (o == lone_octant && k == 0) {
-        gas.pos.push_back(c);
-        gas.vel.push_back({0, 0, 0});
-        gas.mass.push_back(1.0 / double(8 * n));
-        gas.u.push_back(1.0);
-        gas.ids.push_back(id++);
+        // A particle 10^4 times heavier than the others: its clump alone
+        // needs steps far below the other clumps' (a lone gas particle no
+        // longer gets that far: too few gas particles for DesNumNgb is an
+        // error of the ICs, found on every rank alike).
+        dm.pos.push_back(c);
+        dm.vel.push_back({0, 0, 0});
+        dm.mass.push_back(1e4 / double(8 * n));
+        dm.ids.push_back(id++);
         continue;
       }
       dm.pos.push_back(x);
@@ -194,7 +196,7 @@ int clusters(const std::string& out, std::size_t n) {
     }
   }
   ics::write_ic(out, ic, Units{});
-  std::printf("lone gas particle in octant %d (third rank of four in curve order)\n", lone_octant);
+  std::printf("heavy particle in octant %d (third rank of four in curve order)\n", lone_octant);
   return 0;
 }
 
