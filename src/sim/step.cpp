@@ -614,6 +614,7 @@ void Simulation::stop_at_max_steps() {
   }
   write_progress_line();
   write_timings_line();
+  write_domain_line();
 }
 
 void Simulation::check_finite() {

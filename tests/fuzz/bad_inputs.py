@@ -251,7 +251,13 @@ def metallicity_kept(d):
     assert np.allclose(z, 0.02, rtol=1e-6), f"IC Metallicity 0.02 came out as {z[:5]}"
 
 
-@case("h5_metallicity_honoured", 0, None, command="run", keys={"CoolingOn": "1", "TimeMax": "0.0005"},
+@case("h5_metallicity_honoured_by_chemistry", 0, None, command="run", keys={"ChemistryOn": "1", "TimeMax": "0.0005"},
+      after=metallicity_kept)
+def _(d):
+    write_hdf5(d / "ics.hdf5", gas_extra={"Metallicity": np.full(N_GAS, 0.02)})
+
+
+@case("h5_metallicity_honoured_by_cooling", 0, None, command="run", keys={"CoolingOn": "1", "TimeMax": "0.0005"},
       after=metallicity_kept)
 def _(d):
     write_hdf5(d / "ics.hdf5", gas_extra={"Metallicity": np.full(N_GAS, 0.02)})
