@@ -37,6 +37,7 @@ bool Simulation::step() {
   supernovae();
   write_step_logs();
   // 8. Output times are segment ends, where every particle is synchronised.
+  // MaxSteps ends the run here, with a snapshot of the time reached.
   if (ti_now_ == time::kSpan) end_segment();
   if (finished_) return false;
   if (max_steps_ && steps_ >= max_steps_) {

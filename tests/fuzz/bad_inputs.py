@@ -29,6 +29,7 @@ import sys
 from pathlib import Path
 
 N_GAS, N_DM = 100, 100
+SKIPPED = 77  # ctest's SKIP_RETURN_CODE (tests/fuzz/fuzz.cmake)
 
 # The scene every case starts from: 100 gas and 100 dark-matter particles in
 # a unit cube, a few steps. Keys a case gives replace these.
@@ -525,7 +526,7 @@ def run_case(name, bindir, workdir):
     d.mkdir(parents=True)
     if name == "dir_output_read_only" and os.geteuid() == 0:
         print("skipped: root writes into read-only folders")
-        return 0
+        return SKIPPED
     c["build"](d)
     text, out = parameter_text(d, c)
     (d / "p.param").write_text(text)

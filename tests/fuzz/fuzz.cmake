@@ -13,5 +13,6 @@ foreach(c ${fuzz_cases})
   add_test(NAME fuzz.${c}
            COMMAND ${Python3_EXECUTABLE} ${MPSPH_FUZZ_SCRIPT} run ${c} $<TARGET_FILE_DIR:mpsph>
                    ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
-  set_tests_properties(fuzz.${c} PROPERTIES LABELS quick TIMEOUT 120 ENVIRONMENT "${MPSPH_TEST_ENV}")
+  set_tests_properties(fuzz.${c} PROPERTIES LABELS quick TIMEOUT 120 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "${MPSPH_TEST_ENV}")
 endforeach()
