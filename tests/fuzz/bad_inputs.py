@@ -192,6 +192,22 @@ def _(d):
         f["PartType1"].create_dataset("Coordinates", shape=(10**9, 3), dtype="f8", chunks=(65536, 3))
 
 
+@case("h5_count_beyond_memory", 1, r"ics\.hdf5: 100000000100 particles need at least 1\.28e\+04 GB of memory; this "
+      r"machine has [\d.e+]+ GB")
+def _(d):
+    import h5py
+
+    # A dataset of 10^11 rows of which one chunk holds data: the file is
+    # small and consistent with its header, the count is still impossible.
+    write_hdf5(d / "ics.hdf5", counts=np.array([N_GAS, 10**11, 0, 0, 0, 0], dtype=np.uint64),
+               header={"NumPart_Total": np.array([N_GAS, 10**11 % 2**32, 0, 0, 0, 0], dtype=np.uint32),
+                       "NumPart_Total_HighWord": np.array([0, 10**11 // 2**32, 0, 0, 0, 0], dtype=np.uint32)})
+    with h5py.File(d / "ics.hdf5", "a") as f:
+        del f["PartType1/Coordinates"]
+        c = f["PartType1"].create_dataset("Coordinates", shape=(10**11, 3), dtype="f8", chunks=(1024, 3))
+        c[:1024] = np.random.default_rng(3).random((1024, 3))
+
+
 @case("h5_num_files_2pow31", 1, r"ics\.hdf5: /Header NumFilesPerSnapshot = 2147483647 is not in \[1, 65536\]")
 def _(d):
     write_hdf5(d / "ics.hdf5", header={"NumFilesPerSnapshot": np.int32(2**31 - 1)})
