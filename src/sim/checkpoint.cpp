@@ -24,6 +24,7 @@
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/log.hpp"
 #include "mpsph/core/version.hpp"
+#include "mpsph/sim/output_dir.hpp"
 #include "mpsph/sim/simulation.hpp"
 
 namespace mpsph::sim {
@@ -184,8 +185,11 @@ void Simulation::resume() {
   collect_step_logs();
   for (const auto& [file, log] : logs())
     *log = LogFile::resume(out_dir_ / file, a.get<std::uint64_t>("log/" + file), comm_.root());
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".tmp" && comm_.root()) std::filesystem::remove(e.path());
+  if (comm_.root()) {
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".tmp") std::filesystem::remove(e.path());
+    prepare_output_dir(run_files(), false);  // (temporaries of killed snapshot writes)
+  }
 
   started_ = true;
   checkpoint_generation_ = generation;
@@ -241,9 +245,15 @@ void Simulation::run_control(double step_wall) {
   timer = comm_.any(timer);
   limit = comm_.any(limit);
   stop_file = comm_.any(stop_file);
-  const bool max_steps = finished_;  // (a run that reached TimeMax returned before this)
+  const bool max_steps = max_steps_ && steps_ >= max_steps_;
   if (!(timer || limit || stop_file || max_steps)) return;
   write_checkpoint(stop_file ? "stop file" : limit ? "TimeLimitCPU" : max_steps ? "MaxSteps" : "CpuTimeBetRestartFile");
+  if (max_steps) {
+    log::info("stopping after MaxSteps = " + std::to_string(max_steps_) + " steps at t = " + std::to_string(time()) +
+              "; continue with mpsph run --restart");
+    finished_ = true;
+    write_stop_snapshot();  // after the checkpoint, which it must not change
+  }
   if (stop_file) {
     if (comm_.root()) std::filesystem::remove(out_dir_ / "stop");
     log::info("stop file found: stopped after step " + std::to_string(steps_) + "; continue with mpsph run --restart");

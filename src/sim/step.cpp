@@ -49,12 +49,9 @@ bool Simulation::step() {
   if (steps_ % std::uint64_t(progress_every_) == 0) write_progress_line();
   write_timings_line();
   write_domain_line();
-  if (max_steps_ && steps_ >= max_steps_) {
-    log::info("stopping after MaxSteps = " + std::to_string(max_steps_) + " steps at t = " + std::to_string(time()));
-    finished_ = true;
-  }
   // 10. Checkpoints: on a timer, before the job's time limit, on a stop
-  // file, at MaxSteps (checkpoint.cpp).
+  // file; MaxSteps ends the run with a checkpoint and a snapshot of the
+  // time reached (checkpoint.cpp).
   run_control(wall_seconds() - step_wall);
   return !finished_;
 }
@@ -83,11 +80,12 @@ void Simulation::start_up() {
   seg_ = {sync_times_[0], sync_times_[1]};
   ti_now_ = 0;
   if (comm_.root()) {
-    std::filesystem::create_directories(out_dir_);
+    // (checked in the constructor: no other run's outputs, unless --overwrite)
+    const std::vector<std::string> removed = prepare_output_dir(run_files(), options_.overwrite);
+    if (!removed.empty())
+      log::info("output folder: removed " + std::to_string(removed.size()) + " file(s) of an earlier run or killed "
+                "write (" + removed.front() + (removed.size() > 1 ? ", ..." : "") + ")");
     params_.write_used_values(out_dir_ / "parameters-usedvalues");
-    // A fresh start owns the folder: an earlier run's checkpoints must not
-    // be resumed into this one.
-    std::filesystem::remove_all(checkpoint_dir());
   }
   comm_.barrier();  // the folder exists before any rank writes into it
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
@@ -599,12 +597,32 @@ void Simulation::end_segment() {
   for (std::size_t i = 0; i < store_.size(); ++i) (*ti_begin_)[i] = 0;
 }
 
+// A run stopped between output times (MaxSteps) ends with a snapshot of
+// the time reached, unless one was just written. Every particle is in the
+// middle of its step, carrying the mid-step velocity of the kick scheme: the
+// snapshot gets each one's velocity predicted to now (as the drift predicts
+// the gas's), then the stored ones are put back, so that the checkpoint
+// written before it and the run it continues are untouched.
+void Simulation::write_stop_snapshot() {
+  const double t = time();
+  if (std::abs(t - last_snapshot_time_) <= 1e-12 * std::max(1.0, std::abs(t))) return;
+  auto& vel = store_.vel();
+  const std::vector<Vec3> stored = vel;
+  const auto& acc = *col_.acc;
+  for (std::size_t i = 0; i < store_.size(); ++i)
+    for (int k = 0; k < 3; ++k) vel[i][k] += acc[i][k] * (t - step_mid_time(i));
+  write_snapshot("");
+  vel = stored;
+}
+
 void Simulation::check_finite() {
   const auto& pos = store_.pos();
   const auto& vel = store_.vel();
   for (std::size_t i : active_) {
     bool ok = true;
-    for (int k = 0; k < 3; ++k) ok = ok && std::isfinite(pos[i][k]) && std::isfinite(vel[i][k]);
+    const auto& acc = *col_.acc;
+    for (int k = 0; k < 3; ++k)
+      ok = ok && std::isfinite(pos[i][k]) && std::isfinite(vel[i][k]) && std::isfinite(acc[i][k]);
     if (hydro_on_ && i < store_.n_gas()) {
       const double a = (*col_.entropy)[i];
       ok = ok && std::isfinite(a) && a > 0;
@@ -612,7 +630,9 @@ void Simulation::check_finite() {
     if (!ok) {
       std::string state = "x = (" + std::to_string(pos[i][0]) + ", " + std::to_string(pos[i][1]) + ", " +
                           std::to_string(pos[i][2]) + "), v = (" + std::to_string(vel[i][0]) + ", " +
-                          std::to_string(vel[i][1]) + ", " + std::to_string(vel[i][2]) + ")";
+                          std::to_string(vel[i][1]) + ", " + std::to_string(vel[i][2]) + "), a = (" +
+                          std::to_string((*col_.acc)[i][0]) + ", " + std::to_string((*col_.acc)[i][1]) + ", " +
+                          std::to_string((*col_.acc)[i][2]) + ")";
       if (hydro_on_ && i < store_.n_gas())
         state += ", A = " + std::to_string((*col_.entropy)[i]) + ", rho = " + std::to_string((*col_.density)[i]) +
                  ", h = " + std::to_string((*col_.hsml)[i]);

@@ -26,6 +26,7 @@
 #include "mpsph/gravity/gravity.hpp"
 #include "mpsph/sim/modules.hpp"
 #include "mpsph/sph/density.hpp"
+#include "mpsph/sim/output_dir.hpp"
 #include "mpsph/sim/outputs.hpp"
 #include "mpsph/sph/decoupling.hpp"
 #include "mpsph/sph/params.hpp"
@@ -79,12 +80,25 @@ enum class Area { tree, gravity, sph_density, sph_force, kick, drift, timesteps,
 inline constexpr const char* kAreaNames[] = {"tree", "gravity", "sph_density", "sph_force", "kick", "drift",
                                              "timesteps", "io", "domain", "communication", "imbalance"};
 
+// How a run may treat what it finds (the command line's switches).
+struct RunOptions {
+  // Replace the outputs of an earlier run in OutputDir (mpsph run --overwrite).
+  bool overwrite = false;
+  // Continue from the newest checkpoint in OutputDir/restart/ instead of
+  // starting at TimeBegin (mpsph run --restart): the folder holds this run's
+  // outputs, which it goes on writing.
+  bool resume = false;
+};
+
 class Simulation final : private RunAccess {
  public:
   // Reads the ICs and sets up every module the parameters enable; throws
-  // mpsph::Error for inconsistent input before any work is done. `modules`
-  // must be the catalogue the parameters were parsed with.
-  Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules = standard_modules());
+  // mpsph::Error for inconsistent input before any work is done, including
+  // everything the start would find wrong (OutputDir, geometry), so that a
+  // Simulation that was constructed starts. `modules` must be the catalogue
+  // the parameters were parsed with.
+  Simulation(const ParameterSet& params, const Comm& comm, const ModuleCatalog& modules = standard_modules(),
+             const RunOptions& options = {});
 
   // Runs to TimeMax (or MaxSteps), writing snapshots and logs.
   void run();
@@ -105,12 +119,6 @@ class Simulation final : private RunAccess {
   // are synchronised (at segment ends: after each snapshot/statistics time).
   Energies energies();
   bool synchronised() const { return ti_now_ == 0 || ti_now_ == time::kSpan; }
-  // Continues from the newest complete checkpoint in OutputDir/restart/
-  // instead of starting at TimeBegin (mpsph run --restart); call before
-  // run(). Throws mpsph::Error naming the file and what disagrees: no
-  // checkpoint, another rank count, another build, changed parameters
-  // other than resumable_parameters(), a truncated or corrupted file.
-  void resume();
   // Writes a checkpoint of the state between two steps (docs/restarts.md).
   void write_checkpoint(const std::string& why);
   static const std::vector<std::string>& resumable_parameters();
@@ -139,6 +147,8 @@ class Simulation final : private RunAccess {
   void read_initial_conditions();
   void add_fields();
   void create_modules(const ModuleCatalog& catalog);
+  void check_geometry() const;
+  RunFiles run_files() const;  // what the run writes into OutputDir
   // the step's pieces (step.cpp)
   void start_up();
   void collect_step_logs();
@@ -199,6 +209,11 @@ class Simulation final : private RunAccess {
   void end_segment();
   // checkpoint.cpp: checkpoint and stop after a step when due
   void run_control(double step_wall);
+  // (constructor, RunOptions::resume) Replaces the state by the newest
+  // complete checkpoint's. Throws mpsph::Error naming the file and what
+  // disagrees: no checkpoint, another rank count, another build, changed
+  // parameters other than resumable_parameters(), a truncated or corrupted file.
+  void resume();
   void check_resumed_parameters(const ArchiveReader& a) const;
   std::filesystem::path checkpoint_dir() const;
   std::filesystem::path checkpoint_file(std::uint64_t generation, int rank) const;
@@ -224,7 +239,11 @@ class Simulation final : private RunAccess {
     f("woken", s.n_woken_);
     f("snapshot_number", s.snapshot_number_);
   }
+  void write_stop_snapshot();  // MaxSteps: a snapshot of the time reached
   void check_finite();
+  // Every value a snapshot would write is finite and fits its disk type;
+  // otherwise the run fails naming the particle, before writing.
+  void check_snapshot_values(const std::vector<OutputField>& module_fields, const std::string& file);
   // outputs (output_step.cpp)
   void write_snapshot(const std::string& name);
   void write_energy_line();
@@ -274,6 +293,7 @@ class Simulation final : private RunAccess {
   bool trees_built_ = false;
   Timers timers_;
   std::filesystem::path out_dir_;
+  RunOptions options_;
 
   // enabled modules: the Simulation's own parts, and the contract's modules
   // (in catalogue order; typed pointers to those the step calls by name)
@@ -345,6 +365,7 @@ class Simulation final : private RunAccess {
   std::uint64_t n_woken_ = 0;
   bool started_ = false, finished_ = false;
   int snapshot_number_ = 0;
+  double last_snapshot_time_ = -std::numeric_limits<double>::infinity();
   double wall_start_ = 0.0;
   double progress_time0_ = 0.0;  // code time at wall_start_ (the ETA's origin)
   long progress_every_ = 1;
