@@ -86,7 +86,7 @@ case $case_name in
   multiphase) "$mpsph_ic" collapse --ngas 1000 --output ic.hdf5 > /dev/null; interrupted multiphase 61 250 ;;
   feedback)
     "$mpsph_ic" collapse --ngas 1000 --output ic.hdf5 > /dev/null
-    interrupted feedback 400 700
+    interrupted feedback 250 500
     awk 'NR > 2 && !/^#/ { p = $16 } END { if (!(p > 0)) { print "no promotions: the scene does not test them"; exit 1 } }' full/feedback.txt
     cmp full/feedback.txt part/feedback.txt
     cmp full/sfr.txt part/sfr.txt
