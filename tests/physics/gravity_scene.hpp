@@ -36,12 +36,23 @@ inline void ensure_mpi() {
   }
 }
 
+// The folder of this process's scenes in the temporary directory, removed
+// when the process ends (set MPSPH_KEEP_TEST_OUTPUT to keep it).
+struct ProcessOutputRoot {
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("physics_out." + std::to_string(::getpid()));
+  ~ProcessOutputRoot() {
+    std::error_code ec;
+    if (!std::getenv("MPSPH_KEEP_TEST_OUTPUT")) std::filesystem::remove_all(path, ec);
+  }
+};
+
 inline std::filesystem::path scene_dir(const std::string& name) {
-  // Under ctest each build has its own folder; run by hand, each process gets one.
+  // With MPSPH_BINARY_DIR set, scenes go below it (kept); otherwise each
+  // process (ctest runs every test as its own) gets its own temporary folder.
+  static ProcessOutputRoot root;
   const char* bin = std::getenv("MPSPH_BINARY_DIR");
-  std::filesystem::path d =
-      bin ? std::filesystem::path(bin) / "physics_out" / name
-          : std::filesystem::temp_directory_path() / ("physics_out." + std::to_string(::getpid())) / name;
+  std::filesystem::path d = bin ? std::filesystem::path(bin) / "physics_out" / name : root.path / name;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
