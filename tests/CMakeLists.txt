@@ -65,9 +65,11 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi.cmake)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/restart/restart.cmake)
 
 # pytest, one ctest entry per file so failures are named.
 file(GLOB pytests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "mpsph/core/archive.hpp"
 #include "mpsph/core/error.hpp"
 
 namespace mpsph::domain {
@@ -111,6 +112,13 @@ double cost_imbalance(std::span<const double> cost, const Comm& comm) {
   for (double c : cost) mine += c;
   const double total = comm.sum(mine), most = comm.max(mine);
   return total > 0.0 ? most / (total / double(comm.size())) : 1.0;
+}
+
+void Decomposition::save(ArchiveWriter& a, const std::string& p) const { each_state(*this, ArchiveSave{a, p}); }
+
+void Decomposition::load(const ArchiveReader& a, const std::string& p) {
+  each_state(*this, ArchiveLoad{a, p});
+  if (leaf_start_.size() != leaf_rank_.size()) throw a.error(p + ": inconsistent domain decomposition");
 }
 
 }  // namespace mpsph::domain

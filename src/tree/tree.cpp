@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "mpsph/core/archive.hpp"
 #include "mpsph/core/error.hpp"
 
 namespace mpsph::tree {
@@ -294,6 +295,15 @@ void Tree::refit(std::span<const Vec3> pos, std::span<const double> h) {
     nd.side = 2.0 * half;
   }
   if (!quad_.empty()) compute_quadrupoles();
+}
+
+void Tree::save(ArchiveWriter& a, const std::string& p) const { each_state(*this, ArchiveSave{a, p}); }
+
+void Tree::load(const ArchiveReader& a, const std::string& p) {
+  each_state(*this, ArchiveLoad{a, p});
+  half_box_ = 0.5 * box_;
+  if (cell_side_.size() != nodes_.size() || order_.size() != pos_.size())
+    throw a.error(p + ": inconsistent tree arrays");
 }
 
 }  // namespace mpsph::tree

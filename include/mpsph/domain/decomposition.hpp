@@ -7,11 +7,17 @@
 
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "mpsph/core/comm.hpp"
 #include "mpsph/core/particles.hpp"
 #include "mpsph/domain/peano.hpp"
+
+namespace mpsph {
+class ArchiveWriter;
+class ArchiveReader;
+}  // namespace mpsph
 
 namespace mpsph::domain {
 
@@ -34,7 +40,18 @@ class Decomposition {
   const std::vector<PHKey>& leaf_start() const { return leaf_start_; }
   const std::vector<int>& leaf_rank() const { return leaf_rank_; }
 
+  // Checkpoints: the cube and the leaves, under `prefix`.
+  void save(ArchiveWriter& a, const std::string& prefix) const;
+  void load(const ArchiveReader& a, const std::string& prefix);
+
  private:
+  template <class Self, class F>
+  static void each_state(Self& d, F&& f) {
+    f("cube", d.cube_);
+    f("leaf_start", d.leaf_start_);
+    f("leaf_rank", d.leaf_rank_);
+  }
+
   BoundingCube cube_;
   std::vector<PHKey> leaf_start_;
   std::vector<int> leaf_rank_;

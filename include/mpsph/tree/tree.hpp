@@ -36,6 +36,11 @@
 #include "mpsph/core/particles.hpp"
 #include "mpsph/domain/peano.hpp"
 
+namespace mpsph {
+class ArchiveWriter;
+class ArchiveReader;
+}  // namespace mpsph
+
 namespace mpsph::tree {
 
 struct Node {
@@ -141,6 +146,11 @@ class Tree {
   const std::vector<double>& sorted_hsoft() const { return hsoft_; }
   const std::vector<double>& sorted_h() const { return h_; }
 
+  // The whole tree under `prefix` (checkpoints): a run resumed with the
+  // loaded tree refits it exactly as the uninterrupted run would have.
+  void save(ArchiveWriter& a, const std::string& prefix) const;
+  void load(const ArchiveReader& a, const std::string& prefix);
+
  private:
   std::uint32_t build_node(std::uint32_t first, std::uint32_t count, int level, int bucket);
   void leaf_moments(Node& nd) const;
@@ -180,6 +190,23 @@ class Tree {
   // box is nearer to x than sqrt(node_r2(node)); the callers apply the exact test.
   template <class NodeR2, class Visit>
   void walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const;
+
+  // What a checkpoint holds (the build's scratch, keys_ and ext_*, is not needed).
+  template <class Self, class F>
+  static void each_state(Self& t, F&& f) {
+    f("cube", t.cube_);
+    f("box", t.box_);
+    f("n_gas", t.n_gas_);
+    f("nodes", t.nodes_);
+    f("cell_side", t.cell_side_);
+    f("quadrupoles", t.quad_);
+    f("order", t.order_);
+    f("rank", t.rank_);
+    f("pos", t.pos_);
+    f("mass", t.mass_);
+    f("hsoft", t.hsoft_);
+    f("h", t.h_);
+  }
 
   domain::BoundingCube cube_;
   double box_ = 0.0, half_box_ = 0.0;
