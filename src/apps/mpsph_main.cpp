@@ -68,6 +68,7 @@ int run(int argc, char** argv, const mpsph::Comm& comm) {
     if (cmd == "check") {
       mpsph::log::info("mpsph check: " + std::string(file) + ", its initial conditions and its output folder are valid.");
       mpsph::log::info(sim.summary());
+      for (const std::string& w : sim.warnings()) mpsph::log::warn(w);
       return 0;
     }
     sim.run();

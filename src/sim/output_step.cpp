@@ -232,16 +232,25 @@ void Simulation::write_snapshot(const std::string& label) {
   }
 }
 
+bool Simulation::progress_due() const {
+  if (progress_every_ > 0) return steps_ % std::uint64_t(progress_every_) == 0;
+  return wall_seconds() - last_progress_wall_ >= progress_interval_;
+}
+
 void Simulation::write_progress_line() {
   double dt_min = 1e300;
   for (std::size_t i : active_) dt_min = std::min(dt_min, dt_of(i));
   dt_min = comm_.min(dt_min);
   const double wall = wall_seconds() - wall_start_;
-  // (progress since the start of this process: a resumed run's ETA comes
-  // from its own rate)
-  const double t0 = progress_time0_, t1 = sync_times_.back();
-  const double done = (time() - t0) / (t1 - t0);
-  const double eta = done > 0 ? wall * (1 - done) / done : 0;
+  // ETA from the rate since the previous progress line (the rate of a
+  // collapse falls by orders of magnitude), or since this process started.
+  const double t1 = sync_times_.back(), now = wall_seconds();
+  const bool recent = last_progress_wall_ > wall_start_ && time() > last_progress_time_;
+  const double dt_code = recent ? time() - last_progress_time_ : time() - progress_time0_;
+  const double dt_wall = recent ? now - last_progress_wall_ : wall;
+  const double eta = dt_code > 0 ? (t1 - time()) * dt_wall / dt_code : 0;
+  last_progress_wall_ = now;
+  last_progress_time_ = time();
   char buf[256];
   std::snprintf(buf, sizeof buf, "step %" PRIu64 "  t = %.6g / %.6g  active %" PRIu64 "  dt = %.3g  wall %.1f s  ETA %.0f s  ",
                 steps_, time(), t1, comm_.sum(std::uint64_t(active_.size())), dt_min, wall, eta);
@@ -268,12 +277,13 @@ void Simulation::write_timings_line() {
   for (double s : timers_.step()) line += " " + fmt("%.4e", s);
   timings_log_.line(line);
   timers_.end_step();
-  if (finished_) {
-    std::string tot = "# cumulative:";
-    for (std::size_t k = 0; k < timers_.names().size(); ++k)
-      tot += " " + timers_.names()[k] + "=" + fmt("%.3f", timers_.total()[k]);
-    timings_log_.line(tot);
-  }
+}
+
+void Simulation::write_timings_totals() {
+  std::string tot = "# cumulative:";
+  for (std::size_t k = 0; k < timers_.names().size(); ++k)
+    tot += " " + timers_.names()[k] + "=" + fmt("%.3f", timers_.total()[k]);
+  timings_log_.line(tot);
 }
 
 std::string Simulation::crash_name() const {

@@ -24,7 +24,8 @@ void declare_simulation_parameters(ParameterRegistry& r) {
   r.add(text("OutputListFilename", P::Path, std::string(""), "file with one output time per line", "files"));
   r.add(dbl("TimeOfFirstSnapshot", std::string("0"), 0, kInf, "code time", "time of the first snapshot", "files"));
   r.add(dbl("TimeBetSnapshot", std::string("0"), 0, kInf, "code time", "interval between snapshots (0: only first and last; at most 10000 snapshot times)", "files"));
-  r.add(integer("ProgressEvery", "1", 1, 1e9, "print a progress line every this many steps", "files"));
+  r.add(integer("ProgressEvery", "0", 0, 1e9, "print a progress line every this many steps (0: every ProgressInterval seconds)", "files"));
+  r.add(dbl("ProgressInterval", std::string("10"), 0, kInf, "s", "wall seconds between progress lines when ProgressEvery is 0", "files"));
   r.add(dbl("TimeBetStatistics", std::string("0"), 0, kInf, "code time", "interval of energy.txt lines (0: at snapshots only; at most 10000 statistics times)", "files"));
   // --- checkpoints and run control (docs/restarts.md)
   r.add(text("RestartFile", P::String, std::string("restart"), "checkpoint file name prefix, in OutputDir/restart/", "restart"));

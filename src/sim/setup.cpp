@@ -2,6 +2,7 @@
 // modules, softenings, output times, the particles and their fields.
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <iterator>
 #include <sstream>
@@ -159,6 +160,7 @@ void Simulation::read_parameters() {
   limiter_on_ = p.get_bool("TimestepLimiter");
   max_steps_ = std::uint64_t(p.get_int("MaxSteps"));
   progress_every_ = p.get_int("ProgressEvery");
+  progress_interval_ = p.get_double("ProgressInterval");
   checkpoint_every_ = p.get_double("CpuTimeBetRestartFile");
   time_limit_ = p.get_double("TimeLimitCPU");
   resubmit_ = p.get_bool("ResubmitOn");
@@ -186,6 +188,14 @@ void Simulation::read_parameters() {
     }
     sync_times_.push_back(t);
     is_snapshot_time_.push_back(snap);
+  }
+  // A schedule with nothing between the two ends is legal but rarely meant.
+  const auto inside = std::count(is_snapshot_time_.begin() + 1, is_snapshot_time_.end() - 1, char(1));
+  if (inside == 0) {
+    char ends[96];
+    std::snprintf(ends, sizeof ends, "only at %g and %g", t0, t1);
+    warnings_.push_back(p.where("TimeBetSnapshot") + ": the snapshot schedule writes nothing between TimeBegin and "
+                        "TimeMax (" + ends + "); set TimeBetSnapshot or an output list");
   }
 
   box_size_ = p.get_double("BoxSize");

@@ -46,7 +46,7 @@ bool Simulation::step() {
   apply_timestep_limiter();
   close_woken_steps();
   kick_half(true);
-  if (steps_ % std::uint64_t(progress_every_) == 0) write_progress_line();
+  if (progress_due()) write_progress_line();
   write_timings_line();
   write_domain_line();
   // 10. Checkpoints: on a timer, before the job's time limit, on a stop
@@ -90,6 +90,13 @@ void Simulation::start_up() {
   comm_.barrier();  // the folder exists before any rank writes into it
   info_log_ = LogFile(out_dir_ / "info.txt", "# mpsph run: " + summary(), comm_.root());
   for (const auto& m : modules_) info_log_.line("# " + m->summary());
+  for (const ParamSpec& spec : params_.registry().specs()) {
+    const auto it = params_.values().find(spec.name);
+    if (it == params_.values().end() || (spec.default_value && *spec.default_value == it->second)) continue;
+    info_log_.line("# parameter " + spec.name + " " + it->second +
+                   (spec.default_value ? " (default " + *spec.default_value + ")" : " (required)"));
+  }
+  for (const std::string& w : warnings_) log::warn(w);
   energy_log_ = LogFile(out_dir_ / "energy.txt", energy_header(), comm_.root());
   collect_step_logs();
   for (StepLog& l : step_logs_) {
@@ -645,6 +652,8 @@ void Simulation::check_finite() {
 void Simulation::run() {
   while (step()) {
   }
+  // However the run ended (TimeMax, MaxSteps, a stop file, the time limit).
+  write_timings_totals();
 }
 
 }  // namespace mpsph::sim

@@ -163,3 +163,37 @@ def test_snapshot_loads_in_yt_and_pynbody(finished_run):
     s = load_pynbody(path)
     assert type(s).__name__ == "GadgetHDFSnap"
     assert len(s.dm) == 2000
+
+
+def test_run_says_what_ran_and_warns_about_an_empty_schedule(tmp_path, plummer_ics):
+    # A schedule with nothing between TimeBegin and TimeMax: `check` and `run` warn.
+    p = tmp_path / "p.param"
+    p.write_text(f"InitCondFile {plummer_ics}\nOutputDir {tmp_path / 'out'}\nTimeMax 0.002\n"
+                 "MaxSizeTimestep 0.0005\nSofteningComovingClass1 0.02\nDesNumNgb 32\n")
+    for cmd in ("check", "run"):
+        r = run(MPSPH, cmd, p)
+        assert r.returncode == 0, r.stderr
+        assert "the snapshot schedule writes nothing between TimeBegin and TimeMax (only at 0 and 0.002)" in r.stderr
+    info = (tmp_path / "out" / "info.txt").read_text()
+    # info.txt: what ran, and each parameter that differs from its default.
+    assert "particles: 2000 halo" in info
+    assert "# parameter SofteningComovingClass1 0.02 (default 0)" in info
+    assert "# parameter MaxSizeTimestep 0.0005 (default 0.01)" in info
+    assert "# parameter DesNumNgb" not in info  # given, but equal to the default
+
+
+def test_progress_by_wall_time_and_timings_totals_at_max_steps(tmp_path, plummer_ics):
+    # ProgressEvery 0 (the default): a line at the first step and then every
+    # ProgressInterval seconds; timings.txt ends with its totals however the run ends.
+    p = tmp_path / "p.param"
+    write_param(p, plummer_ics, tmp_path / "out", "TimeMax 0.02\nMaxSteps 25\nProgressInterval 1000\n")
+    text = p.read_text().replace("TimeMax 0.002\n", "")
+    p.write_text(text)
+    r = run(MPSPH, "run", p)
+    assert r.returncode == 0, r.stderr
+    steps = [l for l in r.stdout.splitlines() if l.startswith("step ")]
+    assert len(steps) == 1 and steps[0].startswith("step 1 "), r.stdout
+    timings = (tmp_path / "out" / "timings.txt").read_text().splitlines()
+    assert timings[-1].startswith("# cumulative:")
+    assert timings[-2].split()[0] == "25"
+    assert sum(1 for l in timings if not l.startswith("#")) == 25

@@ -111,6 +111,8 @@ class Simulation final : private RunAccess {
   std::uint64_t woken() const { return n_woken_; }  // wake-ups so far (this rank)
   bool finished() const { return finished_; }
   std::string summary() const;
+  // What the set-up found legal but probably not meant (mpsph check prints them, a run logs them).
+  const std::vector<std::string>& warnings() const { return warnings_; }
   ParticleStore& particles() { return store_; }
   const ParticleStore& particles() const { return store_; }
   const Units& units() const { return units_; }
@@ -249,6 +251,7 @@ class Simulation final : private RunAccess {
   void write_energy_line();
   void write_progress_line();
   void write_timings_line();
+  void write_timings_totals();  // the last line of timings.txt
   void write_domain_line();
   void write_step_logs();  // sfr.txt, feedback.txt, ...
   std::string energy_header() const;
@@ -368,7 +371,11 @@ class Simulation final : private RunAccess {
   double last_snapshot_time_ = -std::numeric_limits<double>::infinity();
   double wall_start_ = 0.0;
   double progress_time0_ = 0.0;  // code time at wall_start_ (the ETA's origin)
-  long progress_every_ = 1;
+  long progress_every_ = 0;        // ProgressEvery (0: by wall time)
+  double progress_interval_ = 10;  // ProgressInterval (s)
+  std::vector<std::string> warnings_;
+  double last_progress_wall_ = 0, last_progress_time_ = 0;  // the previous progress line (the ETA's recent rate)
+  bool progress_due() const;
   // run control (checkpoint.cpp)
   double checkpoint_every_ = 0.0, time_limit_ = 0.0;  // CpuTimeBetRestartFile, TimeLimitCPU (s)
   bool resubmit_ = false;
