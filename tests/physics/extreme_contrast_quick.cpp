@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "gas_box.hpp"
 #include "gravity_scene.hpp"
@@ -44,6 +46,42 @@ TEST(ExtremeContrast, HotParticleAmongColdGasRunsWithDecoupling) {
   // Its Courant step follows its own sound speed although it has no coupled
   // pair (H / c = 2.5e-7 here): several steps, not one of 2e-6.
   EXPECT_GE(live.sim->steps(), 5u);
+}
+
+// The same particle without decoupling: a point explosion with a contrast of
+// 10^10 (issue 21 item 4 found +3 % in total energy by t = 0.02 in its scene,
+// also with MaxSizeTimestep 1e-5). The gain is the integration error of the
+// two tolerances, as in the Sedov blast (sedov_quick.cpp): to t = 0.002,
+// +8.4 % with the production CourantFac 0.15 and MaxNumNgbDeviation 2, +5.6 %
+// with CourantFac 0.075, +2.3 % with the neighbour number held to +-0.01,
+// +0.9 % with both (docs/model.md). MaxSizeTimestep does not enter: every
+// step here is Courant-limited (2.5e-7 at the start). Bounded at t = 2e-4,
+// where the production run is at +9.7 % and the tight one at +1.2 %.
+double explosion_energy_error(const std::string& name, const std::string& tolerances) {
+  scene::Box b = scene::make_box(0.1, 1e4);
+  b.ics.get<double>("InternalEnergy")[219] *= 1e10;
+  const auto res = scene::run_scene(name, b.ics,
+                                    "GravityOn 0\nBoxSize 10\nHubbleParam 0.7\nSofteningComovingClass0 0.01\n"
+                                    "TimeMax 2e-4\nTimeBetSnapshot 1e-4\nTimeBetStatistics 5e-5\n" + tolerances,
+                                    b.info);
+  const auto rows = scene::read_energy(res.out);
+  const double e0 = rows.front()[12], e1 = rows.back()[12];  // total + radiated
+  std::printf("%s: %llu steps, d(total + radiated)/E0 = %+.4f\n", name.c_str(),
+              static_cast<unsigned long long>(res.steps), (e1 - e0) / e0);
+  return (e1 - e0) / e0;
+}
+
+TEST(ExtremeContrast, HotParticleWithoutDecouplingGainsOnlyTheTolerancesEnergyError) {
+  const double production = explosion_energy_error("extreme_contrast_production", "");
+  const double tight =
+      explosion_energy_error("extreme_contrast_tight", "CourantFac 0.075\nMaxNumNgbDeviation 0.01\n");
+  // Bounds: the measurements + ~25 %; the error must fall at least 5x when
+  // both tolerances tighten (measured 7.9x), so a tolerance-independent
+  // error (an unpaired force, a wrong kick) of more than 2 % fails.
+  EXPECT_GT(production, 0.0);
+  EXPECT_LT(production, 0.12);
+  EXPECT_LT(std::abs(tight), 0.02);
+  EXPECT_LT(std::abs(tight), production / 5);
 }
 
 }  // namespace
