@@ -35,7 +35,7 @@ common=("MaxSizeTimestep 0.01" "SofteningComovingClass0 0.75" "SofteningComoving
         "CpuTimeBetRestartFile 0")
 scene_lines() {
   case $1 in
-    # 200 steps, three bins by the end
+    # ~200 steps, three bins by the end
     adiabatic) printf '%s\n' "TimeMax 0.4" "TimeBetSnapshot 0.1" "TimeBetStatistics 0.02" ;;
     # the inner gas has collapsed, cooled and decoupled by t = 0.3
     multiphase) printf '%s\n' "TimeMax 0.3" "TimeBetSnapshot 0.1" "TimeBetStatistics 0.02" "CoolingOn 1" \
