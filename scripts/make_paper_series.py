@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Write the parameter files (and IC command lines) of the S06 adiabatic
-collapse series: Table 1 masses at 9000+9000 particles and the three
-high-resolution 40000+40000 runs.
+"""Write the parameter files (and IC command lines) of the S06 collapse
+series: the adiabatic runs (Table 1 masses at 9000+9000 particles and the
+three high-resolution 40000+40000 runs) and every row of Table 1 with the
+full physics (D<logM>, F<logM>-<eps_c>, F<logM>-0.5-H).
 
     python3 scripts/make_paper_series.py [--outdir params/paper]
 
@@ -115,6 +116,62 @@ def param_text(logm, ngas):
     return "\n".join(lines) + "\n"
 
 
+# --- the physics runs of S06 Table 1: D (no energy feedback) and F (eps_c) ---
+SUITE_END_GYR = 1.0           # h^-1 Gyr (Table 1 is at 1.0)
+SUITE_SNAPSHOT_GYR = 0.1      # h^-1 Gyr
+SUITE_STATISTICS_GYR = 0.05   # h^-1 Gyr
+SUITE_MASSES = [12.0, 11.5, 11.0, 10.5, 10.0, 9.5, 9.0]
+SUITE_EPS_C = [None, 0.1, 0.5, 0.9]   # None: D run
+SUITE_HIGH_RES = [(12.0, 0.5), (10.0, 0.5), (9.0, 0.5)]  # 40000 + 40000, F-0.5
+PHYSICS_KEYS = [("CoolingOn", 1), ("InitialMetallicity", 0), ("DecouplingOn", 1), ("DecouplingAlpha", 50),
+                ("DecouplingShockTest", "abs"), ("StarFormationOn", 1), ("StarFormationEfficiency", 0.1),
+                ("StarFormationGenerations", 2), ("ChemistryOn", 1)]
+FEEDBACK_KEYS = [("FeedbackOn", 1), ("FeedbackEpsilonC", None), ("FeedbackEpsilonR", 0), ("EnergyPerSN", "1e51")]
+
+
+def suite_name(logm, eps_c, ngas=9000):
+    """S06's names: D12, F11.5-0.5, F9-0.5-H."""
+    m = ("%.1f" % logm).rstrip("0").rstrip(".")
+    name = ("D%s" % m) if eps_c is None else ("F%s-%g" % (m, eps_c))
+    return name + ("-H" if ngas == 40000 else "")
+
+
+def suite_rows():
+    """(name, log10 M, N_gas, eps_c) of every Table 1 row, in the table's order."""
+    rows = [(suite_name(m, e), m, 9000, e) for m in SUITE_MASSES for e in SUITE_EPS_C]
+    rows += [(suite_name(m, e, 40000), m, 40000, e) for m, e in SUITE_HIGH_RES]
+    return rows
+
+
+def suite_param_text(name, logm, ngas, eps_c):
+    p = run_parameters(logm, ngas)
+    p["OutputDir"] = "runs/paper/" + name
+    # (six digits, as the D12 and F12 files measured in docs/validation.md have them)
+    t_end = float("%.6g" % (SUITE_END_GYR / TIME_UNIT_GYR))
+    p["TimeMax"] = t_end
+    p["TimeBetSnapshot"] = t_end * SUITE_SNAPSHOT_GYR / SUITE_END_GYR
+    keys = list(p.items())
+    at = [k for k, _ in keys].index("TimeOfFirstSnapshot") + 1
+    keys[at:at] = [("TimeBetStatistics", t_end * SUITE_STATISTICS_GYR / SUITE_END_GYR), ("ProgressEvery", 500)]
+    keys += PHYSICS_KEYS
+    if eps_c is not None:
+        keys += [(k, eps_c if v is None else v) for k, v in FEEDBACK_KEYS]
+    what = ("no energy feedback" if eps_c is None else
+            "supernova energy feedback (eps_c = %g, eps_r = 0, 10^51 erg per SN)" % eps_c)
+    lines = ["%% S06 run %s (Table 1): M = 10^%g h^-1 Msun, N_gas = N_DM = %d, metal-dependent cooling," % (name, logm, ngas),
+             "% star formation (c = 0.1), chemical enrichment by SNII and SNIa, multiphase decoupling (alpha = 50),",
+             "%% %s. To %.1f h^-1 Gyr (code time unit %.5f h^-1 Gyr), snapshots every %.1f h^-1 Gyr."
+             % (what, SUITE_END_GYR, TIME_UNIT_GYR, SUITE_SNAPSHOT_GYR),
+             "% Written by scripts/make_paper_series.py; run the series with scripts/paper-suite.",
+             "% ICs:   " + ic_command(logm, ngas),
+             "%% Run:   mpsph run params/paper/%s.param" % name,
+             "%% Table: PYTHONPATH=scripts python3 -m mpsph.table1 runs/paper/%s" % name]
+    width = 24
+    for key, value in keys:
+        lines.append("%-*s  %s" % (width, key, format_value(value)))
+    return "\n".join(lines) + "\n"
+
+
 def ic_command(logm, ngas, seed=1):
     return IC_COMMAND.format(mass=10.0 ** logm, ngas=ngas, seed=seed, output=ic_file(logm, ngas))
 
@@ -131,6 +188,11 @@ def main():
         with open(path, "w") as f:
             f.write(param_text(logm, ngas))
         commands.append(ic_command(logm, ngas))
+        print("wrote", os.path.normpath(path))
+    for name, logm, ngas, eps_c in suite_rows():
+        path = os.path.join(args.outdir, name + ".param")
+        with open(path, "w") as f:
+            f.write(suite_param_text(name, logm, ngas, eps_c))
         print("wrote", os.path.normpath(path))
     sh = os.path.join(args.outdir, "make_ics.sh")
     with open(sh, "w") as f:
