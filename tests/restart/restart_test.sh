@@ -112,10 +112,11 @@ case $case_name in
     [ ! -e stop/stop ]
     run stop2.log run --restart stop.param
     same full stop
-    # The job's time limit: a checkpoint and a clean stop before it, then the
+    # The job's time limit (0.01 s: reached after the first step on any
+    # machine): a checkpoint and a clean stop before it, then the
     # resubmit command; the resumed run (limit lifted) is bit-identical.
     printf '#!/bin/sh\ntouch resubmitted\n' > resubmit.sh && chmod +x resubmit.sh
-    param lim.param lim "${common[@]}" "${extra[@]}" "TimeLimitCPU 0.3" "ResubmitOn 1" "ResubmitCommand ./resubmit.sh"
+    param lim.param lim "${common[@]}" "${extra[@]}" "TimeLimitCPU 0.01" "ResubmitOn 1" "ResubmitCommand ./resubmit.sh"
     run lim1.log run lim.param
     grep -q "TimeLimitCPU: stopped after step" lim1.log
     [ -e resubmitted ] || { echo "ResubmitCommand did not run"; exit 1; }
