@@ -118,7 +118,9 @@ def param_text(logm, ngas):
 
 # --- the physics runs of S06 Table 1: D (no energy feedback) and F (eps_c) ---
 SUITE_END_GYR = 1.0           # h^-1 Gyr (Table 1 is at 1.0)
-SUITE_SNAPSHOT_GYR = 0.1      # h^-1 Gyr
+SUITE_LONG_END_GYR = 1.5      # the 10^12 rows of Figs 4, 6, 7, 9 (Fig. 4 is at 1.2)
+SUITE_LONG_ROWS = ("D12", "F12-0.1", "F12-0.5", "F12-0.9")
+SUITE_SNAPSHOT_GYR = 0.05     # h^-1 Gyr (Figs 11, 12 are at 0.85)
 SUITE_STATISTICS_GYR = 0.05   # h^-1 Gyr
 SUITE_MASSES = [12.0, 11.5, 11.0, 10.5, 10.0, 9.5, 9.0]
 SUITE_EPS_C = [None, 0.1, 0.5, 0.9]   # None: D run
@@ -147,12 +149,13 @@ def suite_param_text(name, logm, ngas, eps_c):
     p = run_parameters(logm, ngas)
     p["OutputDir"] = "runs/paper/" + name
     # (six digits, as the D12 and F12 files measured in docs/validation.md have them)
-    t_end = float("%.6g" % (SUITE_END_GYR / TIME_UNIT_GYR))
-    p["TimeMax"] = t_end
-    p["TimeBetSnapshot"] = t_end * SUITE_SNAPSHOT_GYR / SUITE_END_GYR
+    t_table = float("%.6g" % (SUITE_END_GYR / TIME_UNIT_GYR))
+    end_gyr = SUITE_LONG_END_GYR if name in SUITE_LONG_ROWS else SUITE_END_GYR
+    p["TimeMax"] = float("%.6g" % (end_gyr / TIME_UNIT_GYR))
+    p["TimeBetSnapshot"] = t_table * SUITE_SNAPSHOT_GYR / SUITE_END_GYR
     keys = list(p.items())
     at = [k for k, _ in keys].index("TimeOfFirstSnapshot") + 1
-    keys[at:at] = [("TimeBetStatistics", t_end * SUITE_STATISTICS_GYR / SUITE_END_GYR), ("ProgressEvery", 500)]
+    keys[at:at] = [("TimeBetStatistics", t_table * SUITE_STATISTICS_GYR / SUITE_END_GYR), ("ProgressEvery", 500)]
     keys += PHYSICS_KEYS
     if eps_c is not None:
         keys += [(k, eps_c if v is None else v) for k, v in FEEDBACK_KEYS]
@@ -160,8 +163,8 @@ def suite_param_text(name, logm, ngas, eps_c):
             "supernova energy feedback (eps_c = %g, eps_r = 0, 10^51 erg per SN)" % eps_c)
     lines = ["%% S06 run %s (Table 1): M = 10^%g h^-1 Msun, N_gas = N_DM = %d, metal-dependent cooling," % (name, logm, ngas),
              "% star formation (c = 0.1), chemical enrichment by SNII and SNIa, multiphase decoupling (alpha = 50),",
-             "%% %s. To %.1f h^-1 Gyr (code time unit %.5f h^-1 Gyr), snapshots every %.1f h^-1 Gyr."
-             % (what, SUITE_END_GYR, TIME_UNIT_GYR, SUITE_SNAPSHOT_GYR),
+             "%% %s. To %.1f h^-1 Gyr (code time unit %.5f h^-1 Gyr), snapshots every %.2f h^-1 Gyr."
+             % (what, end_gyr, TIME_UNIT_GYR, SUITE_SNAPSHOT_GYR),
              "% Written by scripts/make_paper_series.py; run the series with scripts/paper-suite.",
              "% ICs:   " + ic_command(logm, ngas),
              "%% Run:   mpsph run params/paper/%s.param" % name,
