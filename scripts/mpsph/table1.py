@@ -155,7 +155,9 @@ class Fractions:
     m_star: float
     m_unbound: float | None = None
     m_unbound_gas: float | None = None
+    m_gas_hot: float | None = None             # gas with A >= A_crit (Fig. 6)
     metals: MetalBudget | None = None
+    metals_unbound_gas: float | None = None    # metal mass in unbound gas (Fig. 12)
     m_star_initial: float | None = None
     notes: list[str] = field(default_factory=list)
 
@@ -178,6 +180,26 @@ class Fractions:
     @property
     def fmet_stars(self) -> float | None:
         return None if self.metals is None else self.metals.star_fraction
+
+    @property
+    def m_gas_cold(self) -> float | None:
+        return None if self.m_gas_hot is None else self.m_gas - self.m_gas_hot
+
+    @property
+    def fmet_unbound_gas(self) -> float | None:
+        """Metals in unbound gas over all metals in gas and stars (Fig. 12)."""
+        if self.metals_unbound_gas is None or self.metals is None or self.metals.total <= 0:
+            return None
+        return self.metals_unbound_gas / self.metals.total
+
+    def mean_metallicity(self, component: str) -> float | None:
+        """Mass-weighted Z of "cold" gas, "hot" gas or "stars" (Fig. 9); None if it has no mass."""
+        if self.metals is None or self.m_gas_hot is None:
+            return None
+        metal, mass = {"cold": (self.metals.gas - self.metals.hot_gas, self.m_gas_cold),
+                       "hot": (self.metals.hot_gas, self.m_gas_hot),
+                       "stars": (self.metals.stars, self.m_star)}[component]
+        return metal / mass if mass > 0 else None
 
 
 def _count(d: dict) -> int:
@@ -212,27 +234,40 @@ def snapshot_fractions(snap: Snapshot, hubble: float | None = None) -> Fractions
         out.m_star_initial = float(np.sum(stars["InitialMass"], dtype=np.float64))
     baryons = [(t, d) for t, d in ((0, gas), (4, stars)) if _count(d)]
 
+    hot = None
+    if n_gas:
+        hot, _ = hot_cold_split(entropy_from_u(gas["InternalEnergy"].astype(np.float64),
+                                               gas["Density"].astype(np.float64), gamma), acrit)
+        out.m_gas_hot = float(np.sum(gas["Masses"][hot], dtype=np.float64))
+    else:
+        out.m_gas_hot = 0.0
+
+    gas_unbound = None
     lacking = [f"PartType{t}" for t, d in baryons if "Potential" not in d]
     if lacking:
         out.notes.append(f"no Potential dataset in {', '.join(lacking)}: M_unbound/M_bar not measured")
     else:
-        unbound = {t: float(np.sum(d["Masses"][unbound_mask(d["Velocities"], d["Potential"], v_frame)],
-                                   dtype=np.float64)) for t, d in baryons}
+        masks = {t: unbound_mask(d["Velocities"], d["Potential"], v_frame) for t, d in baryons}
+        unbound = {t: float(np.sum(d["Masses"][masks[t]], dtype=np.float64)) for t, d in baryons}
         out.m_unbound = sum(unbound.values())
         out.m_unbound_gas = unbound.get(0, 0.0)
+        gas_unbound = masks.get(0)
 
     lacking = [f"PartType{t}" for t, d in baryons if "Metallicity" not in d]
     if lacking:
         out.notes.append(f"no Metallicity dataset in {', '.join(lacking)}: metal fractions not measured")
     else:
         if n_gas:
-            hot, _ = hot_cold_split(entropy_from_u(gas["InternalEnergy"].astype(np.float64),
-                                                   gas["Density"].astype(np.float64), gamma), acrit)
             gas_part = (gas["Masses"], gas["Metallicity"], hot)
         else:
             gas_part = (np.zeros(0), np.zeros(0), np.zeros(0, bool))
         star_part = (stars["Masses"], stars["Metallicity"]) if n_star else (np.zeros(0), np.zeros(0))
         out.metals = metal_budget(*gas_part, *star_part)
+        if gas_unbound is not None:
+            out.metals_unbound_gas = float(np.sum(gas["Masses"][gas_unbound].astype(np.float64)
+                                                  * gas["Metallicity"][gas_unbound], dtype=np.float64))
+        elif not n_gas:
+            out.metals_unbound_gas = 0.0
         if out.metals.total == 0:
             out.notes.append("no metal mass in gas or stars: metal fractions n/a")
     return out

@@ -148,6 +148,18 @@ def test_hand_made_snapshot_gives_the_four_columns(tmp_path):
     assert fr.notes == []
 
 
+def test_hand_made_snapshot_gives_the_phases_and_metallicities_of_figs_6_9_12(tmp_path):
+    snap = make_run(tmp_path / "run")[0]
+    fr = table1.snapshot_fractions(table1.load(snap.files[0]))
+    assert (fr.m_gas_hot, fr.m_gas_cold) == (4, 6)               # hot 2+1+1 (hot~ included), cold 1+4+1
+    assert fr.fmet_unbound_gas == pytest.approx(10 / 28, rel=1e-12)  # (×128) gas 0: 2, gas 1: 8
+    assert fr.mean_metallicity("cold") == pytest.approx(3 / 128 / 6, rel=1e-12)
+    assert fr.mean_metallicity("hot") == pytest.approx(17 / 128 / 4, rel=1e-12)
+    assert fr.mean_metallicity("stars") == pytest.approx(8 / 128 / 3, rel=1e-12)
+    no_potential = table1.snapshot_fractions(table1.load(make_run(tmp_path / "np", potential=False)[0].files[0]))
+    assert no_potential.fmet_unbound_gas is None and no_potential.m_gas_hot == 4
+
+
 def test_unbound_is_strict_and_taken_in_the_centre_of_mass_frame():
     v = V_CM + np.array([w for *_, w, _ in GAS], float)
     phi = np.array([p for *_, p in GAS], float)
