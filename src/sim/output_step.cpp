@@ -283,6 +283,9 @@ void Simulation::write_timings_totals() {
   std::string tot = "# cumulative:";
   for (std::size_t k = 0; k < timers_.names().size(); ++k)
     tot += " " + timers_.names()[k] + "=" + fmt("%.3f", timers_.total()[k]);
+  // (counted since the start of the run, resumes included: they are checkpointed)
+  tot += " steps=" + std::to_string(steps_) + " updates=" + std::to_string(comm_.sum(updates_)) +
+         " gas_updates=" + std::to_string(comm_.sum(gas_updates_));
   timings_log_.line(tot);
 }
 

@@ -25,6 +25,8 @@ bool Simulation::step() {
   // 1. Time: the next tick at which some particle's step ends; drift there.
   drift_to(next_sync_tick());
   find_active();
+  updates_ += active_.size();
+  gas_updates_ += active_gas_.size();
   // 2. Trees at the drifted positions, rebuilt or refitted (multi-rank: a
   // rebuild first moves particles that left their rank's domain).
   build_tree();
@@ -585,8 +587,10 @@ void Simulation::end_segment() {
     finished_ = true;
     write_progress_line();
     write_timings_line();
+    const std::uint64_t updates = comm_.sum(updates_), gas_updates = comm_.sum(gas_updates_);
     log::info("finished at t = " + std::to_string(time()) + " after " + std::to_string(steps_) + " steps, " +
-              std::to_string(wall_seconds() - wall_start_) + " s wall");
+              std::to_string(wall_seconds() - wall_start_) + " s wall, " + std::to_string(updates) +
+              " particle updates (" + std::to_string(gas_updates) + " gas)");
     for (const auto& m : modules_)
       for (const std::string& w : m->final_report()) log::warn(w);
     if (const std::uint64_t n = comm_.sum(held_density_jumps_); n > 0)

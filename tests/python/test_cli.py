@@ -197,3 +197,17 @@ def test_progress_by_wall_time_and_timings_totals_at_max_steps(tmp_path, plummer
     assert timings[-1].startswith("# cumulative:")
     assert timings[-2].split()[0] == "25"
     assert sum(1 for l in timings if not l.startswith("#")) == 25
+
+
+def test_timings_totals_count_the_particle_updates_of_every_step(tmp_path, plummer_ics):
+    # The progress line of every step (ProgressEvery 1) names its active count;
+    # the totals line sums them (docs/performance.md's cost unit).
+    p = tmp_path / "p.param"
+    write_param(p, plummer_ics, tmp_path / "out", "ProgressEvery 1\n")
+    r = run(MPSPH, "run", p)
+    assert r.returncode == 0, r.stderr
+    active = [int(l.split("active")[1].split()[0]) for l in r.stdout.splitlines() if l.startswith("step ")]
+    assert len(active) > 10 and min(active) < 2000  # individual steps: not everybody every time
+    totals = dict(kv.split("=") for kv in (tmp_path / "out" / "timings.txt").read_text().splitlines()[-1].split()[2:])
+    assert (totals["steps"], totals["updates"], totals["gas_updates"]) == (str(len(active)), str(sum(active)), "0")
+    assert f"{sum(active)} particle updates (0 gas)" in r.stdout

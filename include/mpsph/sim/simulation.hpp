@@ -239,6 +239,8 @@ class Simulation final : private RunAccess {
     f("ti_now", s.ti_now_);
     f("steps", s.steps_);
     f("woken", s.n_woken_);
+    f("updates", s.updates_);
+    f("gas_updates", s.gas_updates_);
     f("snapshot_number", s.snapshot_number_);
   }
   void write_stop_snapshot();  // MaxSteps: a snapshot of the time reached
@@ -366,6 +368,9 @@ class Simulation final : private RunAccess {
   bool limiter_on_ = true;
   std::uint64_t steps_ = 0, max_steps_ = 0;
   std::uint64_t n_woken_ = 0;
+  // Particles active at the steps so far (this rank; woken particles' extra
+  // force passes not counted): the cost unit of docs/performance.md.
+  std::uint64_t updates_ = 0, gas_updates_ = 0;
   bool started_ = false, finished_ = false;
   int snapshot_number_ = 0;
   double last_snapshot_time_ = -std::numeric_limits<double>::infinity();
