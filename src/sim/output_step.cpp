@@ -113,6 +113,26 @@ std::string Simulation::energy_header() const {
          "angular_momentum = UnitMass UnitLength UnitVelocity)";
 }
 
+double Simulation::compute_potentials() {
+  const auto timer = timed(Area::gravity);
+  std::vector<std::size_t> all(store_.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  if (distributed_) assemble_replica();
+  build_gravity_tree();
+  ParticleStore& s = ws();
+  const std::vector<std::size_t> targets = distributed_ ? replica_.to_world(all) : all;
+  std::vector<Vec3> scratch(s.size());
+  auto& phi = s.get<double>("Potential");
+  gravity::GravityOutput out;
+  out.acc = scratch;
+  out.potential = phi;
+  gravity::tree_gravity(tree_, s.pos(), ws_hsoft(), targets, s.get<double>("GravAccelerationOld"), grav_, out);
+  double e = 0;
+  for (std::size_t i : targets) e += 0.5 * s.mass()[i] * phi[i];
+  if (distributed_) replica_.pull(world_, all, store_);
+  return e;
+}
+
 Energies Simulation::energies() {
   Energies e;
   const auto& v = store_.vel();
@@ -131,23 +151,7 @@ Energies Simulation::energies() {
     for (std::size_t i = 0; i < store_.n_gas(); ++i)
       e.thermal += m[i] * sph::u_from_entropy(a[i], rho[i], sph_.gamma);
   }
-  if (gravity_on_) {
-    const auto timer = timed(Area::gravity);
-    std::vector<std::size_t> all(store_.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    if (distributed_) assemble_replica();
-    build_gravity_tree();
-    ParticleStore& s = ws();
-    const std::vector<std::size_t> targets = distributed_ ? replica_.to_world(all) : all;
-    std::vector<Vec3> scratch(s.size());
-    auto& phi = s.get<double>("Potential");
-    gravity::GravityOutput out;
-    out.acc = scratch;
-    out.potential = phi;
-    gravity::tree_gravity(tree_, s.pos(), ws_hsoft(), targets, s.get<double>("GravAccelerationOld"), grav_, out);
-    for (std::size_t i : targets) e.potential += 0.5 * s.mass()[i] * phi[i];
-    if (distributed_) replica_.pull(world_, all, store_);
-  }
+  if (gravity_on_) e.potential = compute_potentials();
   e.radiated = radiated_;
   e.decoupling_unbalanced = decoupling_unbalanced_;
   e.density_renewal = density_renewal_;

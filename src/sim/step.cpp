@@ -162,8 +162,9 @@ void Simulation::start_up() {
   compute_hydro_forces();
   collect_forces();
   check_finite();
-  if (is_snapshot_time_[0]) write_snapshot("start");
+  // The energy line first: it computes the potentials the snapshot writes.
   write_energy_line();
+  if (is_snapshot_time_[0]) write_snapshot("start");
   new_timesteps();
   kick_half(true);
 }
@@ -581,8 +582,8 @@ void Simulation::cool_gas() {
 
 void Simulation::end_segment() {
   const bool snap = is_snapshot_time_[segment_];
+  write_energy_line();  // (first: it computes the potentials the snapshot writes)
   if (snap) write_snapshot("");
-  write_energy_line();
   if (segment_ + 1 >= sync_times_.size()) {
     finished_ = true;
     write_progress_line();
@@ -622,6 +623,7 @@ void Simulation::write_stop_snapshot() {
   const auto& acc = *col_.acc;
   for (std::size_t i = 0; i < store_.size(); ++i)
     for (int k = 0; k < 3; ++k) vel[i][k] += acc[i][k] * (t - step_mid_time(i));
+  if (gravity_on_) compute_potentials();
   write_snapshot("");
   vel = stored;
 }

@@ -119,3 +119,18 @@ def test_energy_budget_closes_within_the_integration_error(run):
     # injected 1.38 .. 1.57 %; a lost or doubled injection would exceed both bounds.
     assert abs(b.drift) < b.injected
     assert abs(b.residual) < 0.5 * b.injected
+
+
+def test_every_snapshot_holds_the_potential_of_its_own_time(run):
+    # energy.txt's potential energy is 1/2 sum m Phi at the same time; a
+    # snapshot written before the potentials were computed holds the previous
+    # statistics time's (t = 0: zeros) and fails this
+    energy = read_energy(run / "energy.txt")
+    for path in sorted(run.glob("snapshot_*.hdf5")):
+        with h5py.File(path, "r") as f:
+            h, t = f["Header"].attrs["HubbleParam"], f["Header"].attrs["Time"] * f["Header"].attrs["HubbleParam"]
+            e_pot = sum(0.5 * (f[p]["Masses"][:].astype(np.float64) * h * f[p]["Potential"][:]).sum()
+                        for p in ("PartType0", "PartType1", "PartType4") if p in f)
+        row = int(np.argmin(np.abs(energy["time"] - t)))
+        assert abs(energy["time"][row] - t) < 1e-6
+        assert e_pot == pytest.approx(energy["potential"][row], rel=1e-5), path.name

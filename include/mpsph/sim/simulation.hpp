@@ -120,6 +120,9 @@ class Simulation final : private RunAccess {
   // Global energies at the current time; only meaningful when all particles
   // are synchronised (at segment ends: after each snapshot/statistics time).
   Energies energies();
+  // Every particle's Potential at the current positions (for snapshots and
+  // energy.txt); returns this rank's share of the potential energy.
+  double compute_potentials();
   bool synchronised() const { return ti_now_ == 0 || ti_now_ == time::kSpan; }
   // Writes a checkpoint of the state between two steps (docs/restarts.md).
   void write_checkpoint(const std::string& why);
