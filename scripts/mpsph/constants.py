@@ -22,3 +22,7 @@ SECONDS_PER_JULIAN_YEAR = 3.15576e7
 # S06 star-formation thresholds (physical), physics.md section 0.
 T_STAR_K = 4.0e4
 RHO_STAR_CGS = 7.0e-26
+
+# Solar metallicity (metal mass fraction) of the SD93 cooling tables' [Fe/H] = log10(Z / Z☉) axis
+# (cooling.hpp solar_metallicity, physics.md §5); S06 Fig. 9 plots mean Z in these units.
+SOLAR_METALLICITY = 0.02
