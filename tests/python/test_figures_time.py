@@ -320,8 +320,10 @@ def test_figure9_final_time_normalises_and_stops_there(tmp_path, capsys):
     for r, f in zip(rows, FIG9_AT_1):
         assert r["final_snapshot"] == "snapshot_001.hdf5"
         check(r, {"metals_final": F(5, 16), **f})
-    figure9.main([str(tmp_path / "F12-0.5"), "--out", str(out), "--final-time", "0.7"])
-    assert "final snapshot snapshot_001.hdf5 is at 0.489 h^-1 Gyr, not 0.7" in capsys.readouterr().out
+    # 0.74 h^-1 Gyr is nearer to snapshot 2 (0.978) than to 1 (0.489); in code time (0.5, 1.0) it would not be
+    figure9.main([str(tmp_path / "F12-0.5"), "--out", str(out), "--final-time", "0.74"])
+    assert "final snapshot snapshot_002.hdf5 is at 0.978 h^-1 Gyr, not 0.74" in capsys.readouterr().out
+    assert [r["final_snapshot"] for r in read_csv(tmp_path / "f9.csv")] == ["snapshot_002.hdf5"] * 3
 
 
 def test_figure9_refuses_a_run_without_metallicity(tmp_path, capsys):
