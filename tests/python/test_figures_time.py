@@ -177,6 +177,7 @@ def test_series_reads_each_snapshot_once_and_gives_the_hand_values(tmp_path, mon
         np.testing.assert_allclose(s.mean_metallicity(comp), want, rtol=1e-12, atol=0, err_msg=comp)
         np.testing.assert_allclose(s.mean_metallicity_solar(comp), np.array(want) / Z_SUN, rtol=1e-12, atol=0)
     assert s.missing("Potential") == s.missing("Metallicity") == []
+    assert [f.a_crit for f in s.fractions] == pytest.approx([1.470e6] * 3, rel=1e-3)  # h = 0.7 (h = 1: 2.365e6)
     assert timeseries.read_series(run, "F12-x").label == "F12-x"
 
 
