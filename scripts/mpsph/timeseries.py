@@ -8,7 +8,10 @@ in the centre-of-mass frame of all particles; metal mass = Z m. Masses are in
 code units, times in code units and h^-1 Gyr (``Units.time_in_gyr``, as
 Table 1). Quantities a snapshot cannot give (no Potential, no Metallicity, a
 component without mass) are NaN; ``RunSeries.require`` turns a missing dataset
-into an error naming the run folder and the snapshots.
+into an error naming the run folder and the snapshots. A snapshot whose gas and
+stars all have Potential exactly 0 (the runs' initial snapshot_000, written
+before the first force computation) has its unbound masses set to "not
+measured" (NaN, with a note) instead of table1's "everything is unbound".
 
 The figure commands share the rest: ``add_run_arguments`` / ``read_runs_or_exit``
 (RUN_DIR..., --out, --label; a bad folder ends with an argparse error naming it)
@@ -30,8 +33,23 @@ from .snapshot import load
 from .table1 import Fractions, list_snapshots, read_used_values, snapshot_fractions
 from .units import Units
 
-# Which Fractions attribute is None when a dataset is missing from a snapshot's gas or stars.
-_NEEDS = {"Potential": "m_unbound_gas", "Metallicity": "metals"}
+BARYON_TYPES = (0, 4)
+CHECKED_DATASETS = ("Potential", "Metallicity")
+
+
+def _baryons(snap) -> list[dict]:
+    return [d for d in (snap.particles.get(t, {}) for t in BARYON_TYPES) if len(d.get("Masses", ()))]
+
+
+def lacking_datasets(snap) -> set[str]:
+    """Which of CHECKED_DATASETS some baryon type with particles does not have."""
+    return {name for name in CHECKED_DATASETS for d in _baryons(snap) if name not in d}
+
+
+def potential_unset(snap) -> bool:
+    """True if every gas and star particle has Potential exactly 0 (not computed when written)."""
+    parts = _baryons(snap)
+    return bool(parts) and all("Potential" in d and not np.any(d["Potential"]) for d in parts)
 
 
 @dataclass
@@ -46,6 +64,7 @@ class RunSeries:
     t_code: np.ndarray
     t_gyr: np.ndarray
     fractions: list[Fractions]
+    lacking: list[set[str]] = field(default_factory=list)  # per snapshot, from CHECKED_DATASETS
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -118,8 +137,9 @@ class RunSeries:
 
     def missing(self, dataset: str) -> list[str]:
         """Names of the snapshots whose gas or stars lack ``dataset`` ("Potential", "Metallicity")."""
-        attr = _NEEDS[dataset]
-        return [p.name for p, f in zip(self.snapshots, self.fractions) if getattr(f, attr) is None]
+        if dataset not in CHECKED_DATASETS:
+            raise ValueError(f"missing(): {dataset} is not one of {CHECKED_DATASETS}")
+        return [p.name for p, lacking in zip(self.snapshots, self.lacking) if dataset in lacking]
 
     def require(self, dataset: str, purpose: str) -> None:
         lacking = self.missing(dataset)
@@ -145,7 +165,7 @@ def read_series(run_dir, label: str | None = None) -> RunSeries:
         raise FileNotFoundError(f"{run_dir}: no snapshot_NNN.hdf5 or snapdir_NNN")
     hubble = float(used["HubbleParam"]) if used.get("HubbleParam") else None
     notes = [] if used else ["no parameters-usedvalues: HubbleParam from the snapshots"]
-    t_code, t_gyr, fractions, units, headers_h = [], [], [], None, set()
+    t_code, t_gyr, fractions, lacking, units, headers_h = [], [], [], [], None, set()
     for p in snapshots:
         try:
             snap = load(p)
@@ -155,6 +175,11 @@ def read_series(run_dir, label: str | None = None) -> RunSeries:
             raise ValueError(f"{run_dir}: {p.name}: dataset or attribute {e} missing") from e
         except (OSError, ValueError) as e:
             raise ValueError(f"{run_dir}: {p.name}: {e}") from e
+        if potential_unset(snap):
+            fr.m_unbound = fr.m_unbound_gas = fr.metals_unbound_gas = None
+            notes.append(f"{p.name}: Potential is 0 for every gas and star particle (not computed when it was "
+                         "written): unbound masses not measured")
+        lacking.append(lacking_datasets(snap))
         units = units or snap.units
         t_code.append(snap.time)
         t_gyr.append(float(snap.units.time_in_gyr(snap.time)))
@@ -167,7 +192,8 @@ def read_series(run_dir, label: str | None = None) -> RunSeries:
         notes.append("snapshot times are not increasing with the snapshot number")
     return RunSeries(run_dir=run_dir, label=run_dir.resolve().name if label in (None, "-") else label,
                      hubble=hubble if hubble is not None else max(headers_h), units=units, snapshots=snapshots,
-                     t_code=np.array(t_code), t_gyr=np.array(t_gyr), fractions=fractions, notes=notes)
+                     t_code=np.array(t_code), t_gyr=np.array(t_gyr), fractions=fractions, lacking=lacking,
+                     notes=notes)
 
 
 # --- shared by the figure commands ---------------------------------------------------------------

@@ -4,7 +4,7 @@ A run is three snapshots at code times 0.25, 0.5 and 1.0. Masses are powers of
 two (exact through the h-free float32 storage), metallicities powers of two,
 velocities and potentials integers, so every sum the code forms is exact. Gas
 is far from the hot/cold threshold (A ≈ 1.4e3 or 1.4e8 against A_crit =
-1.47e6) and from the bound/unbound one (½w² + Φ = -1e4 or +5e3). Baryons are
+1.47e6) and from the bound/unbound one (½w² + Φ = -5e3 or +5e3). Baryons are
 conserved (M_bar = 16 in every snapshot), metals grow, and one star has lost
 half of its initial mass, so current and initial stellar mass differ.
 """
@@ -20,7 +20,7 @@ import h5py
 import numpy as np
 import pytest
 
-from mpsph import figure6, figure7, figure9, timeseries
+from mpsph import figure6, figure7, figure9, table1, timeseries
 from mpsph.testing import write_synthetic_snapshot
 
 REPO = Path(__file__).resolve().parents[2]
@@ -29,7 +29,7 @@ Z_SUN = 0.02                                   # SD93 solar metallicity
 V_CM = np.array([100.0, 0.0, 0.0])             # the system's centre-of-mass velocity, km/s
 RHO = {"cold": 1e-2, "hot": 1e-5}
 U = {"cold": 100.0, "hot": 1e5}
-ENERGY = {False: ((0, 0, 0), -10000), True: ((0, 300, 0), -40000)}  # bound / unbound: (w, Φ)
+ENERGY = {False: ((0, 0, 100), -10000), True: ((0, 300, 0), -40000)}  # bound / unbound: (w = v - V_CM, Φ)
 
 TIMES = (0.25, 0.5, 1.0)
 # gas (mass, phase, Z, unbound), stars (mass, initial mass, Z, unbound)
@@ -224,6 +224,26 @@ def test_figure6_refuses_a_run_without_potential(tmp_path, capsys):
     assert not (tmp_path / "f6.png").exists() and not (tmp_path / "f6.csv").exists()
     # Fig. 9 does not need it
     assert figure9.main([str(tmp_path / "nopot"), "--out", str(tmp_path / "f9.png")]) == 0
+
+
+def test_a_snapshot_whose_potential_was_not_computed_is_not_all_unbound(tmp_path, capsys):
+    # The runs' snapshot_000 (t = 0) is written before the first force computation: Potential = 0 everywhere,
+    # which table1 reads as "every moving particle is unbound".
+    run = make_run(tmp_path / "F12-0.5")
+    with h5py.File(run / "snapshot_001.hdf5", "r+") as f:
+        for t in (0, 4):
+            f[f"PartType{t}/Potential"][...] = 0.0
+    raw = table1.snapshot_fractions(table1.load(run / "snapshot_001.hdf5"))
+    assert raw.m_unbound_gas == raw.m_gas == 12
+    assert figure6.main([str(run), "--out", str(tmp_path / "f6.png")]) == 0
+    assert ("note: F12-0.5: snapshot_001.hdf5: Potential is 0 for every gas and star particle (not computed when "
+            "it was written): unbound masses not measured") in capsys.readouterr().out
+    rows = read_csv(tmp_path / "f6.csv")
+    assert rows[1]["m_unbound_gas"] == rows[1]["m_unbound"] == rows[1]["unbound_gas_over_mbar"] == ""
+    assert rows[1]["unbound_over_mbar"] == ""
+    check(rows[1], {k: FIG6[1][k] for k in ("cold_over_mbar", "hot_over_mbar")})
+    for k in (0, 2):
+        check(rows[k], FIG6[k])
 
 
 # --- Figure 7 -----------------------------------------------------------------------------------------
