@@ -7,6 +7,8 @@ Import with ``PYTHONPATH=scripts``. Sub-modules:
 - :mod:`mpsph.snapshot`   loaders (h5py, yt, pynbody)
 - :mod:`mpsph.testing`    synthetic, spec-conforming snapshot writer
 - :mod:`mpsph.analysis`   analysis definitions of physics.md section 9
+- :mod:`mpsph.timeseries` Table 1's quantities over all snapshots of a run (Figs 6, 7, 9:
+  :mod:`mpsph.figure6`, :mod:`mpsph.figure7`, :mod:`mpsph.figure9`)
 """
 
 SNAPSHOT_SPEC_VERSION = "1.0"
