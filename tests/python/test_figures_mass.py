@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mpsph import figure11, figure12, suite
+from mpsph import figure5, figure10, figure11, figure12, suite
 from mpsph.testing import write_synthetic_snapshot
 
 GYR_PER_CODE_TIME = 3.085678e16 / 3.15576e16   # h^-1 Gyr per code time unit (default units)
@@ -84,9 +84,9 @@ def collapse_suite(tmp_path_factory):
     return root, [make_collapse(root, n, *v) for n, v in SUITE.items()]
 
 
-def read_csv(path):
+def read_csv(path, key="label"):
     with Path(path).open(newline="") as f:
-        return {r["label"]: r for r in csv.DictReader(f)}
+        return {r[key]: r for r in csv.DictReader(f)}
 
 
 def test_runs_are_grouped_by_eps_c_and_resolution(collapse_suite):
@@ -151,3 +151,106 @@ def test_folder_without_snapshots_is_an_error_naming_it(tmp_path, module):
     with pytest.raises(SystemExit, match="nowhere"):
         module.main([str(tmp_path / "nowhere"), "--out", str(tmp_path / "x.png")])
     assert not (tmp_path / "x.png").exists()
+
+
+# --- Fig. 10: SFR / M_tot -------------------------------------------------------------------------------
+
+SFR_HEADER = "# time sfr_internal sfr_msun_per_yr stellar_mass_formed stars_spawned\n"
+
+
+def write_sfr(run, times_code, sfr, formed):
+    cols = [np.asarray(a, float).tolist() for a in (times_code, sfr, formed)]
+    (run / "sfr.txt").write_text(SFR_HEADER + "".join(f"{t!r} {s / 10.227!r} {s!r} {m!r} 0\n" for t, s, m in zip(*cols)))
+
+
+def sfr_run(root, name, eps_c, scale, rate, n_gas=9000):
+    """One snapshot (total mass 32 scale) and an sfr.txt with rows in the middle of 0.0025 h^-1 Gyr
+    steps up to 0.8 h^-1 Gyr: ``rate`` Msun/yr before 0.5 h^-1 Gyr, nothing after."""
+    run = make_collapse(root, name, eps_c, scale, 0, 0, n_gas=n_gas, times=(0.5,), pick=0)
+    t_gyr = (np.arange(320) + 0.5) * 0.0025
+    write_sfr(run, t_gyr / GYR_PER_CODE_TIME, np.where(t_gyr < 0.5, rate, 0.0), np.zeros(len(t_gyr)))
+    return run
+
+
+def test_figure10_normalises_the_binned_sfr_to_the_total_mass(tmp_path):
+    runs = [sfr_run(tmp_path, "F12-0.5", 0.5, 4.0, 16.0), sfr_run(tmp_path, "D12", None, 4.0, 64.0),
+            sfr_run(tmp_path, "F10-0.5", 0.5, 1 / 32, 0.5)]
+    out = tmp_path / "f10.png"
+    assert figure10.main([str(r) for r in runs] + ["--out", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    with (tmp_path / "f10.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    # panels by mass (10 first), inside a panel D before the eps_c runs; 80 bins of 0.01 each
+    assert [r["label"] for r in rows[::80]] == ["F10-0.5", "D12", "F12-0.5"]
+    assert len(rows) == 240
+    curve = {lab: [r for r in rows if r["label"] == lab] for lab in ("D12", "F12-0.5", "F10-0.5")}
+    # per 10^9 h^-1 Msun: D12 64 / 1280, F12-0.5 16 / 1280, F10-0.5 0.5 / 10
+    want = {"D12": (64.0, 0.05), "F12-0.5": (16.0, 0.0125), "F10-0.5": (0.5, 0.05)}
+    for lab, (rate, norm) in want.items():
+        c = curve[lab]
+        assert float(c[0]["panel_log10_mtot"]) == (10.0 if lab == "F10-0.5" else 12.1)
+        assert [float(r["t_gyr"]) for r in c[:3]] == pytest.approx([0.005, 0.015, 0.025], abs=1e-12)
+        # the first bin holds three of its four steps (sfr.txt's first row has no step before it)
+        assert float(c[0]["sfr_over_mtot_h_per_gyr"]) == pytest.approx(0.75 * norm, rel=1e-9)
+        for r in c[1:50]:
+            assert float(r["sfr_msun_per_yr"]) == pytest.approx(rate, rel=1e-9)
+            assert float(r["sfr_over_mtot_h_per_gyr"]) == pytest.approx(norm, rel=1e-9)
+        assert all(float(r["sfr_over_mtot_h_per_gyr"]) == 0 for r in c[50:])
+    assert curve["D12"][0]["eps_c"] == "" and curve["F12-0.5"][0]["eps_c"] == "0.5"
+
+
+def test_figure10_needs_sfr_and_snapshots(tmp_path):
+    run = make_collapse(tmp_path, "F9-0.1", 0.1, 1.0, 0, 0, times=(0.5,), pick=0)
+    with pytest.raises(SystemExit, match="F9-0.1: no sfr.txt"):
+        figure10.main([str(run), "--out", str(tmp_path / "x.png")])
+    empty = tmp_path / "F9-0.9"
+    write_params(empty, 0.9)
+    with pytest.raises(SystemExit, match="F9-0.9.*no snapshot"):
+        figure10.main([str(empty), "--out", str(tmp_path / "x.png")])
+
+
+# --- Fig. 5: 9000 vs 40000 particles ------------------------------------------------------------------------
+
+def pair_run(root, name, scale, rate, formed_per_code_time):
+    """Constant SFR ``rate`` Msun/yr on rows every 0.05 code times from 0 to 1.2 (past 1.0 h^-1 Gyr),
+    stellar_mass_formed = formed_per_code_time × t (code mass)."""
+    run = make_collapse(root, name, 0.5, scale, 0, 0, n_gas=40000 if name.endswith("-H") else 9000,
+                        times=(0.95, 1.02, 1.1), pick=1)
+    t = np.arange(25) * 0.05
+    write_sfr(run, t, np.full(len(t), rate), formed_per_code_time * t)
+    return run
+
+
+def test_figure5_pairs_runs_by_name_and_compares_them(tmp_path):
+    runs = [pair_run(tmp_path, "F10-0.5-H", 1 / 32, 0.25, 2.0**-7),
+            pair_run(tmp_path, "F12-0.5", 4.0, 4.0, 0.25),
+            pair_run(tmp_path, "F10-0.5", 1 / 32, 0.5, 2.0**-6), pair_run(tmp_path, "F12-0.5-H", 4.0, 6.0, 0.5)]
+    out = tmp_path / "f5.png"
+    assert figure5.main([str(r) for r in runs] + ["--out", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    rows = read_csv(tmp_path / "f5.csv", "pair")  # keyed by the pair's 9000-particle name
+    assert list(rows) == ["F12-0.5", "F10-0.5"]  # by decreasing mass
+    assert rows["F12-0.5"]["label_40000"] == "F12-0.5-H" and rows["F10-0.5"]["label_40000"] == "F10-0.5-H"
+    t_end = 1.0 / GYR_PER_CODE_TIME  # code time of 1.0 h^-1 Gyr
+    msun = 1e10 / 0.7
+    want = {"F12-0.5": (4.0, 6.0, 0.25, 0.5), "F10-0.5": (0.5, 0.25, 2.0**-6, 2.0**-7)}
+    for pair, (s_lo, s_hi, f_lo, f_hi) in want.items():
+        r = rows[pair]
+        assert float(r["mean_sfr_9000_msun_per_yr"]) == pytest.approx(s_lo, rel=1e-12)
+        assert float(r["mean_sfr_40000_msun_per_yr"]) == pytest.approx(s_hi, rel=1e-12)
+        assert float(r["mean_sfr_ratio"]) == pytest.approx(s_hi / s_lo, rel=1e-12)
+        assert float(r["mstar_formed_9000_msun"]) == pytest.approx(f_lo * t_end * msun, rel=1e-12)
+        assert float(r["mstar_formed_40000_msun"]) == pytest.approx(f_hi * t_end * msun, rel=1e-12)
+        assert float(r["mstar_formed_ratio"]) == pytest.approx(f_hi / f_lo, rel=1e-12)
+        assert r["mstar_source_9000"] == "stellar_mass_formed" and r["covered_40000"] == "1"
+    assert float(rows["F12-0.5"]["mean_sfr_ratio"]) == 1.5 and float(rows["F12-0.5"]["mstar_formed_ratio"]) == 2
+
+
+def test_figure5_run_without_its_twin_is_an_error_naming_it(tmp_path):
+    lonely = pair_run(tmp_path, "F9-0.5-H", 1 / 32, 0.1, 0.001)
+    with pytest.raises(SystemExit, match="F9-0.5-H: no run named F9-0.5 "):
+        figure5.main([str(lonely), "--out", str(tmp_path / "x.png")])
+    low = pair_run(tmp_path, "F10-0.5", 1 / 32, 0.1, 0.001)
+    with pytest.raises(SystemExit, match="F10-0.5: no run named F10-0.5-H"):
+        figure5.main([str(low), "--out", str(tmp_path / "x.png")])
+    assert not (tmp_path / "x.png").exists() and not (tmp_path / "x.csv").exists()
