@@ -162,9 +162,10 @@ def parser(prog: str, doc: str, default_out: str, default_time: float | None) ->
     return ap
 
 
-def time_notes(runs: list[SuiteRun]) -> list[str]:
-    """measure_run's notes (snapshot far from the requested time, missing datasets), per run."""
-    return [f"note: {r.label}: {n}" for r in runs for n in r.result.notes]
+def time_notes(runs: list[SuiteRun], only: str | None = None) -> list[str]:
+    """measure_run's notes (snapshot far from the requested time, missing datasets), per run;
+    with ``only``, just the notes containing that text."""
+    return [f"note: {r.label}: {n}" for r in runs for n in r.result.notes if only is None or only in n]
 
 
 def mass_label(log10_m: float) -> str:

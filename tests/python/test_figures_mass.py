@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mpsph import figure5, figure10, figure11, figure12, suite
+from mpsph import figure4, figure5, figure10, figure11, figure12, suite
 from mpsph.testing import write_synthetic_snapshot
 
 GYR_PER_CODE_TIME = 3.085678e16 / 3.15576e16   # h^-1 Gyr per code time unit (default units)
@@ -254,3 +254,104 @@ def test_figure5_run_without_its_twin_is_an_error_naming_it(tmp_path):
     with pytest.raises(SystemExit, match="F10-0.5: no run named F10-0.5-H"):
         figure5.main([str(low), "--out", str(tmp_path / "x.png")])
     assert not (tmp_path / "x.png").exists() and not (tmp_path / "x.csv").exists()
+
+
+# --- Fig. 4: face-on maps ---------------------------------------------------------------------------------
+
+def ring(n, radius, z=0.0, v_rot=0.0):
+    """n particles evenly on a circle in the disc plane, rotating anticlockwise about +z at v_rot."""
+    a = 2 * np.pi * np.arange(n) / n
+    zs = np.broadcast_to(np.asarray(z, float), (n,))
+    pos = np.column_stack([radius * np.cos(a), radius * np.sin(a), zs])
+    vel = np.column_stack([-v_rot * np.sin(a), v_rot * np.cos(a), np.zeros(n)])
+    return pos, vel
+
+
+def disc_scene(hot_radii=(100.0, 250.0, 500.0)):
+    """Disc-frame particles (h^-1 kpc, code masses). Stars: 4 × 2 at R = 2, 8 × 1 at R = 5. Cold gas:
+    8 × 1 at R = 10, 8 × 1 at R = 15, 4 × 2 at R = 40. Hot gas: 4 × 1 at R = hot_radii[0], 4 × 1 at
+    R = hot_radii[1] with z = ±50 (pairs through the centre), 4 × 2 at R = hot_radii[2] (outside a
+    ±300 map whatever its orientation: 500 > 300 √2). Everything point-symmetric about the origin."""
+    stars = [ring(4, 2.0, v_rot=100.0), ring(8, 5.0, v_rot=120.0)]
+    cold = [ring(8, 10.0, v_rot=150.0), ring(8, 15.0, v_rot=150.0), ring(4, 40.0, v_rot=150.0)]
+    hot = [ring(4, hot_radii[0]), ring(4, hot_radii[1], z=[50.0, 50.0, -50.0, -50.0]), ring(4, hot_radii[2])]
+    cat = lambda rings, k: np.concatenate([r[k] for r in rings])  # noqa: E731
+    return {"stars": (cat(stars, 0), cat(stars, 1), np.r_[np.full(4, 2.0), np.ones(8)]),
+            "cold": (cat(cold, 0), cat(cold, 1), np.r_[np.ones(16), np.full(4, 2.0)]),
+            "hot": (cat(hot, 0), cat(hot, 1), np.r_[np.ones(8), np.full(4, 2.0)])}
+
+
+def tilted_fields(scene):
+    """The scene tilted by 50 degrees about x then 30 about z, moved to (60, -40, 25) h^-1 kpc and set
+    moving at (30, -20, 10) km/s; hot gas A >> A_crit, cold gas A << A_crit."""
+    cx, sx, cz, sz = np.cos(np.radians(50)), np.sin(np.radians(50)), np.cos(np.radians(30)), np.sin(np.radians(30))
+    rot = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]]) @ np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    offset, bulk = np.array([60.0, -40.0, 25.0]), np.array([30.0, -20.0, 10.0])
+    move = lambda p, v: (p @ rot.T + offset, v @ rot.T + bulk)  # noqa: E731
+    (pc, vc), (ph, vh), (ps, vs) = (move(*scene[k][:2]) for k in ("cold", "hot", "stars"))
+    n_c, n_h = len(pc), len(ph)
+    gas = {"Coordinates": np.concatenate([pc, ph]), "Velocities": np.concatenate([vc, vh]),
+           "Masses": np.concatenate([scene["cold"][2], scene["hot"][2]]),
+           "Density": np.r_[np.full(n_c, 1e-2), np.full(n_h, 1e-5)],
+           "InternalEnergy": np.r_[np.full(n_c, 100.0), np.full(n_h, 1e5)]}
+    stars = {"Coordinates": ps, "Velocities": vs, "Masses": scene["stars"][2], "InitialMass": scene["stars"][2]}
+    dm_pos = np.array([[1000.0, 0, 0], [-1000, 0, 0], [0, 1000, 0], [0, -1000, 0], [0, 0, 1000], [0, 0, -1000]])
+    dm = {"Coordinates": dm_pos + offset, "Velocities": np.tile(bulk, (6, 1)), "Masses": np.full(6, 10.0)}
+    return {0: gas, 4: stars, 1: dm}
+
+
+def test_figure4_maps_in_the_disc_frame_mass_and_enclosing_radii(tmp_path):
+    run = tmp_path / "F12-0.5"
+    write_params(run, 0.5)
+    # 0.9 and 1.2273 code times = 0.880 and 1.200 h^-1 Gyr; the earlier one has its hot gas elsewhere
+    write_synthetic_snapshot(run / "snapshot_000.hdf5", time=0.9, code_units=True,
+                             fields=tilted_fields(disc_scene((30.0, 60.0, 90.0))))
+    write_synthetic_snapshot(run / "snapshot_001.hdf5", time=1.2 / GYR_PER_CODE_TIME, code_units=True,
+                             fields=tilted_fields(disc_scene()))
+    out = tmp_path / "f4.png"
+    assert figure4.main([str(run), "--out", str(out), "--pixels", "3"]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    rows = read_csv(tmp_path / "f4.csv", "component")
+    assert list(rows) == ["hot gas", "cold gas", "stars"]
+    assert all(r["snapshot"] == "snapshot_001.hdf5" and r["extent_kpc_h"] == "300.0" for r in rows.values())
+    # component: (mass in map, total, r50/r90 of the projected mass in the map, r50/r90 in 3-D of all of it)
+    want = {"hot gas": (8, 16, 100, 250, math.hypot(250, 50), 500), "cold gas": (24, 24, 15, 40, 15, 40),
+            "stars": (16, 16, 2, 5, 2, 5)}
+    cols = ("m_map_code", "m_total_code", "r50_map_kpc_h", "r90_map_kpc_h", "r50_all_kpc_h", "r90_all_kpc_h")
+    for comp, values in want.items():
+        for col, v in zip(cols, values):
+            assert float(rows[comp][col]) == pytest.approx(v, rel=1e-6), (comp, col)  # float32 positions
+    assert float(rows["stars"]["m_map_msun_h"]) == pytest.approx(16e10, rel=1e-9)
+    # 3 pixels of 200 h^-1 kpc: the central one holds all stars (R <= 5) and all cold gas (R <= 40);
+    # 16 × 10^10 h^-1 Msun over (2 × 10^5 h^-1 pc)^2 = 4 h Msun/pc^2
+    assert float(rows["stars"]["sigma_max_h_msun_pc2"]) == pytest.approx(4.0, rel=1e-9)
+    assert float(rows["cold gas"]["sigma_max_h_msun_pc2"]) == pytest.approx(6.0, rel=1e-9)
+    # the hot split is table1's: same hot mass as Fractions.m_gas_hot
+    assert suite.measure(run, 1.2).result.fractions.m_gas_hot == pytest.approx(16, rel=1e-9)
+    # a smaller map and star map
+    figure4.main([str(run), "--out", str(tmp_path / "small.png"), "--extent", "200", "--star-extent", "4"])
+    small = read_csv(tmp_path / "small.csv", "component")
+    assert float(small["hot gas"]["m_map_code"]) == pytest.approx(4, rel=1e-9)   # R = 100 only
+    assert float(small["stars"]["m_map_code"]) == pytest.approx(8, rel=1e-9)     # R = 2 only
+    assert float(small["stars"]["r90_all_kpc_h"]) == pytest.approx(5, rel=1e-9)
+
+
+def test_figure4_map_sums_to_the_mass_in_it(tmp_path):
+    comp = figure4.Component("x", np.array([[10.0, -20, 3], [-250, 100, 0], [299, 299, 0], [301, 0, 0]]),
+                             np.array([1.0, 2.0, 4.0, 8.0]))
+    from mpsph.units import GADGET_UNITS
+    sigma, inside = figure4.surface_density(comp, 300.0, 60, GADGET_UNITS)
+    assert inside.tolist() == [True, True, True, False]
+    pixel_pc2 = (600e3 / 60) ** 2
+    assert sigma.sum() * pixel_pc2 == pytest.approx(7e10, rel=1e-12)
+    assert sigma[(-20 + 300) // 10, (10 + 300) // 10] == pytest.approx(1e10 / pixel_pc2, rel=1e-12)  # [y, x]
+    assert figure4.enclosing_radius([3.0, 1.0, 2.0], [1.0, 1.0, 2.0], 0.5) == 2.0
+    assert figure4.enclosing_radius([3.0, 1.0, 2.0], [1.0, 1.0, 2.0], 0.25) == 1.0
+    assert figure4.enclosing_radius([], [], 0.5) is None
+
+
+def test_figure4_folder_without_snapshots_is_an_error_naming_it(tmp_path):
+    empty = tmp_path / "D12"
+    write_params(empty, None)
+    with pytest.raises(SystemExit, match="D12.*no snapshot"):
+        figure4.main([str(empty), "--out", str(tmp_path / "x.png")])
