@@ -29,7 +29,6 @@ one row per run.
 from __future__ import annotations
 
 import math
-import sys
 
 from . import constants as c
 from . import suite
@@ -75,15 +74,7 @@ def plot(runs: list[suite.SuiteRun], out, t_gyr: float) -> None:
 
 
 def main(argv=None) -> int:
-    ap = suite.parser("figure11", __doc__, "fig11.png", DEFAULT_TIME_GYR)
-    args = ap.parse_args(argv)
-    runs = suite.measure_all(args.runs, args.time, args.label)
-    for note in suite.time_notes(runs):
-        print(note, file=sys.stderr)
-    suite.write_csv(suite.csv_path(args.out), COLUMNS, [row(r) for r in runs])
-    plot(runs, args.out, args.time)
-    print(f"wrote {args.out}, {suite.csv_path(args.out)}", file=sys.stderr)
-    return 0
+    return suite.against_mass_main("figure11", __doc__, "fig11.png", DEFAULT_TIME_GYR, COLUMNS, row, plot, argv)
 
 
 if __name__ == "__main__":

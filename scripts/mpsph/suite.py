@@ -192,3 +192,17 @@ def plot_against_mass(ax, runs: list[SuiteRun], value, *, lw: float = 1.2, tag: 
         else:
             ax.plot(x, y, ls=line_style(eps), color="k", lw=lw, marker="." if len(x) == 1 else None,
                     label=name)
+
+
+def against_mass_main(prog: str, doc: str, default_out: str, default_time: float, columns, row, plot, argv=None) -> int:
+    """The command of a figure against mass (Figs 11, 12): measure, CSV, PNG."""
+    import sys
+
+    args = parser(prog, doc, default_out, default_time).parse_args(argv)
+    runs = measure_all(args.runs, args.time, args.label)
+    for note in time_notes(runs):
+        print(note, file=sys.stderr)
+    write_csv(csv_path(args.out), columns, [row(r) for r in runs])
+    plot(runs, args.out, args.time)
+    print(f"wrote {args.out}, {csv_path(args.out)}", file=sys.stderr)
+    return 0
