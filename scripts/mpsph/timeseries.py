@@ -9,8 +9,8 @@ code units, times in code units and h^-1 Gyr (``Units.time_in_gyr``, as
 Table 1). Quantities a snapshot cannot give (no Potential, no Metallicity, a
 component without mass) are NaN; ``RunSeries.require`` turns a missing dataset
 into an error naming the run folder and the snapshots. A snapshot whose gas and
-stars all have Potential exactly 0 (the runs' initial snapshot_000, written
-before the first force computation) has its unbound masses set to "not
+stars all have Potential exactly 0 (snapshot_000 of runs made before
+41b41a1, which wrote each snapshot before computing its potentials) has its unbound masses set to "not
 measured" (NaN, with a note) instead of table1's "everything is unbound".
 
 The figure commands share the rest: ``add_run_arguments`` / ``read_runs_or_exit``
