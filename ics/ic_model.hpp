@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct ICParticles {
   std::array<TypeParticles, 6> types;  // index = GADGET particle type
   double box_size = 0.0;               // > 0: periodic cube [0, box_size)^3
   std::string description;             // one line, what was realised
+  // The model's realised numbers (masses, radii, Q, ...), written as
+  // attributes of the IC file's /ICModel group (one value: scalar).
+  std::map<std::string, std::vector<double>> attributes;
 };
 
 }  // namespace mpsph::ics

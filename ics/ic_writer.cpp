@@ -36,6 +36,7 @@ void write_ic(const std::filesystem::path& path, const ICParticles& ic, const Un
   io::SnapshotInfo info;
   info.units = units;
   info.box_size = ic.box_size;
+  info.model_attributes = ic.attributes;
   io::write_snapshot(path, store, info);
 }
 

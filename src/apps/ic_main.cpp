@@ -12,6 +12,7 @@
 #include "glass.hpp"
 #include "hydro_tests.hpp"
 #include "ic_writer.hpp"
+#include "milkyway.hpp"
 #include "mpsph/core/comm.hpp"
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/params.hpp"
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
   ics::GreshoOptions gresho;
   ics::GlassOptions glass;
   ics::EvrardOptions evrard;
+  ics::MilkyWayOptions milkyway;
   std::string report;
   bool spin_set = false;
   (void)spin_set;
@@ -113,6 +115,49 @@ int main(int argc, char** argv) {
                           report = buf;
                           return r.particles;
                         }};
+  models["milkyway"] = {
+      "equilibrium Milky-Way galaxy of Scannapieco et al. 2006 section 4 (halo, disc, gas disc, bulge, hot halo; SDH05)",
+      [&] {
+        auto& m = milkyway;
+        auto choice = [](auto& target, const std::string& name, const std::string& a, auto va, const std::string& b,
+                         auto vb, const std::string& help) {
+          return Option{[&target, name, a, b, va, vb](const std::string& v) {
+                          if (v == a) target = va;
+                          else if (v == b) target = vb;
+                          else throw Error("'" + v + "' is not one of " + a + ", " + b);
+                        },
+                        help, target == va ? a : b};
+        };
+        return Options{
+            {"halo-mass", num(m.halo_mass, "dark halo mass, h^-1 Msun (Hernquist: total; NFW: inside r200)")},
+            {"disc-mass", num(m.disc_mass, "disc mass (stars + gas), h^-1 Msun")},
+            {"gas-fraction", num(m.gas_fraction, "gas share of the disc mass")},
+            {"bulge-mass", num(m.bulge_mass, "bulge mass, h^-1 Msun")},
+            {"hot-halo-mass", num(m.hot_halo_mass, "hot gas halo mass inside r200, h^-1 Msun")},
+            {"concentration", num(m.concentration, "NFW concentration c = r200/r_s (Hernquist halo matched to it)")},
+            {"disc-scale-length", num(m.disc_scale_length, "R_d, h^-1 kpc")},
+            {"disc-scale-height", num(m.disc_scale_height, "z0 of sech^2(z/z0), h^-1 kpc")},
+            {"bulge-scale", num(m.bulge_scale, "bulge scale (exponential b or Hernquist a), h^-1 kpc")},
+            {"gas-temperature", num(m.gas_temperature, "gas disc temperature, K")},
+            {"halo", choice(m.halo, "halo", "hernquist", ics::HaloProfile::hernquist, "nfw", ics::HaloProfile::nfw,
+                            "halo profile: hernquist or nfw (truncated at r200)")},
+            {"bulge", choice(m.bulge, "bulge", "exponential", ics::BulgeProfile::exponential, "hernquist",
+                             ics::BulgeProfile::hernquist, "bulge profile: exponential or hernquist")},
+            {"halo-rmax", num(m.halo_rmax, "halo/bulge particles drawn inside this many r200 (also the grid's edge)")},
+            {"n-halo", num(m.n_halo, "halo particles")},
+            {"n-disc", num(m.n_disc, "disc star particles")},
+            {"n-gas", num(m.n_gas, "gas disc particles")},
+            {"n-bulge", num(m.n_bulge, "bulge particles")},
+            {"n-hot", num(m.n_hot, "hot halo gas particles")},
+            {"scale-particles", num(m.scale_particles, "multiplies every particle number")},
+            {"grid", num(m.grid_cells, "nodes per axis of the (R, z) potential grid")},
+            {"seed", num(m.seed, "random seed")}};
+      },
+      [&] {
+        auto r = ics::make_milkyway(milkyway);
+        report = r.diagnostics.report;
+        return r.particles;
+      }};
   auto sphere_opts = [&] {
     return Options{{"n", num(sphere.n, "particles")},
                    {"mass", num(sphere.mass, "model mass M (internal units)")},
@@ -213,12 +258,12 @@ int main(int argc, char** argv) {
     // The paper's model (S06 collapse) is in h-scaled units with h = 0.7; the
     // test problems are unit-free (h = 1). The IC file records it as
     // HubbleParam and stores h-free values (snapshot-format.md sections 6, 9).
-    units.hubble = it->first == "collapse" ? 0.7 : 1.0;
+    units.hubble = it->first == "collapse" || it->first == "milkyway" ? 0.7 : 1.0;
     opts["output"] = {[&](const std::string& v) { output = v; }, "output HDF5 file (required)", ""};
     opts["unit-length"] = num(units.length_cm, "UnitLength_in_cm written to /Units");
     opts["unit-mass"] = num(units.mass_g, "UnitMass_in_g written to /Units");
     opts["unit-velocity"] = num(units.velocity_cm_s, "UnitVelocity_in_cm_per_s written to /Units");
-    opts["hubble"] = num(units.hubble, "h of the model's h-scaled units (collapse: h^-1 kpc, 1e10 h^-1 Msun), written as HubbleParam");
+    opts["hubble"] = num(units.hubble, "h of the model's h-scaled units (collapse, milkyway: h^-1 kpc, 1e10 h^-1 Msun), written as HubbleParam");
     for (int k = 2; k < argc; ++k) {
       std::string a = argv[k];
       if (a == "--help") {

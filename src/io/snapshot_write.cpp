@@ -304,6 +304,13 @@ void write_snapshot(const std::filesystem::path& path, const ParticleStore& stor
     write_parameters(file.id(), info);
     write_config(file.id(), info);
     write_units(file.id(), info.units);
+    if (!info.model_attributes.empty()) {
+      h5::Handle g = h5::create_group(file.id(), "ICModel");
+      for (const auto& [k, v] : info.model_attributes) {
+        if (v.size() == 1) h5::attr(g.id(), k, v[0]);
+        else h5::attr(g.id(), k, v);
+      }
+    }
     std::size_t first = 0;
     for (int t = 0; t < kNumTypes; ++t) {
       const std::size_t n = store.count(t);

@@ -24,6 +24,9 @@ struct SnapshotInfo {
   // The enabled physics modules' fields (core/module.hpp), written after the
   // io table's like any other field: iff their column exists.
   std::vector<OutputField> module_fields;
+  // IC generators' diagnostics, written as attributes of /ICModel if any
+  // (one value: a scalar attribute). Not read back.
+  std::map<std::string, std::vector<double>> model_attributes;
 };
 
 // Writes every output field whose column exists in `store`, atomically: to a
