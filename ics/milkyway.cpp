@@ -261,7 +261,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   std::snprintf(buf, sizeof buf,
                 "milkyway: halo %s (scale %.4g h^-1 kpc, drawn to %.4g), bulge %s (scale %.4g), R_d = %.4g, z0 = %.4g\n"
                 "  M200 = %.5g x 1e10 h^-1 Msun, r200 = %.5g h^-1 kpc, V200 = %.5g km/s\n",
-                o.halo == HaloProfile::hernquist ? "hernquist" : "nfw", halo.scale, rmax,
+                o.halo == HaloProfile::hernquist ? "hernquist" : "nfw", halo.scale, halo.rcut > 0 ? std::min(rmax, halo.rcut) : rmax,
                 o.bulge == BulgeProfile::exponential ? "exponential" : "hernquist", bulge.scale, disc.Rd, disc.z0,
                 d.m200, r200, d.v200);
   rep += buf;
