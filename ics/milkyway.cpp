@@ -82,6 +82,18 @@ void centre(TypeParticles& t, std::size_t b, std::size_t e) {
     }
 }
 
+// Non-rotating spheres are drawn in antithetic pairs (x, v), (-x, v): a
+// valid sample of a non-rotating axisymmetric model (v_R, v_phi flip sign,
+// their moments are even), with exactly zero centre of mass and angular
+// momentum. Without it the halo's random net L (from its particles far out)
+// was 4 times the disc's for the quarter-resolution IC. Odd i: the mirror of i - 1.
+bool mirror(TypeParticles& t, std::size_t i) {
+  if (i % 2 == 0) return false;
+  const Vec3 x = t.pos.back(), v = t.vel.back();
+  add(t, {-x[0], -x[1], -x[2]}, v, t.mass.back());
+  return true;
+}
+
 }  // namespace
 
 std::size_t scaled_count(std::size_t n, double factor) {
@@ -161,6 +173,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   {
     const ComponentMoments mom = jeans_moments(grid, dR, [&](double R, double z) { return halo.density(std::hypot(R, z)); }, false);
     for (std::size_t i = 0; i < d.n_halo; ++i) {
+      if (mirror(ic.types[1], i)) continue;
       const double r = halo.radius_of_fraction(draw.u() * f_halo);
       double R, z, p, vR, vp, vz;
       const Vec3 x = random_point(r, draw, R, z, p);
@@ -182,6 +195,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   if (d.n_bulge) {
     const ComponentMoments mom = jeans_moments(grid, dR, [&](double R, double z) { return bulge.density(std::hypot(R, z)); }, false);
     for (std::size_t i = 0; i < d.n_bulge; ++i) {
+      if (mirror(ic.types[3], i)) continue;
       const double r = bulge.radius_of_fraction(draw.u() * f_bulge);
       double R, z, p, vR, vp, vz;
       const Vec3 x = random_point(r, draw, R, z, p);
