@@ -22,6 +22,7 @@ from .spec import ELEMENTS, NTYPES, SPH_KERNELS
 from .units import Units
 
 ROOT_REQUIRED = ("Header", "Parameters", "Config", "Units")
+ROOT_IC_OPTIONAL = ("ICModel",)  # section 9: the generator's model numbers, attributes only
 ROOT_FORBIDDEN = {
     "Constants": "makes yt choose the OWLS/EAGLE frontend",
     "RuntimePars": "makes yt choose the EAGLE frontend",
@@ -221,7 +222,8 @@ def _check_root(f: h5py.File, ic: bool, bad: _Ctx) -> None:
     for name in f.keys():
         if name in ROOT_FORBIDDEN:
             bad(f"forbidden root group /{name}: {ROOT_FORBIDDEN[name]}")
-        elif name not in ROOT_REQUIRED and not re.fullmatch(r"PartType[0-5]", name):
+        elif name not in ROOT_REQUIRED and not re.fullmatch(r"PartType[0-5]", name) \
+                and not (ic and name in ROOT_IC_OPTIONAL):
             bad(f"unexpected root object /{name}")
         elif not isinstance(f[name], h5py.Group):
             bad(f"/{name} must be a group")

@@ -25,6 +25,7 @@ import pytest
 yt = pytest.importorskip("yt")
 pynbody = pytest.importorskip("pynbody")
 
+from mpsph.snapcheck import check_snapshot  # noqa: E402
 from mpsph.snapshot import load_pynbody, load_yt  # noqa: E402
 
 yt.set_log_level(40)
@@ -234,3 +235,26 @@ def test_ic_with_another_hubble_param_is_refused(run, tmp_path):
     assert r.returncode != 0
     assert "HubbleParam 1 differs from the run's 0.7" in r.stderr
     assert "mpsph-ic --hubble 0.7" in r.stderr
+
+
+def test_milkyway_ic_with_its_model_group_loads_unchanged(tmp_path):
+    # mpsph-ic milkyway writes /ICModel (spec section 9); the checker accepts it
+    # in ICs and both readers load the file's four particle types as they are.
+    path = tmp_path / "mw.hdf5"
+    r = subprocess.run([str(MPSPH_IC), "milkyway", "--scale-particles", "0.05", "--output", str(path)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert check_snapshot(path, ic=True) == []
+    with h5py.File(path, "r") as f:
+        assert "ICModel" in f and len(f["ICModel"].attrs) > 0
+        u = float(f["Units"].attrs["UnitMass_in_g"])
+        want = {t: f[f"PartType{t}/Masses"][:].astype(np.float64).sum() * u for t in (0, 1, 2, 3)}
+    ad = yt.load(str(path)).all_data()
+    r = yt_msun_ratio({"UnitMass_in_g": u})
+    for t, m in want.items():
+        assert float(ad[f"PartType{t}", "Masses"].sum().to("g")) == pytest.approx(m * r, rel=1e-6)
+    s = pynbody.load(str(path))
+    assert float(s.gas["mass"].sum().in_units("g")) == pytest.approx(want[0], rel=1e-5)
+    # pynbody's default [gadgethdf-type-mapping] counts PartType2/3 (old disc and
+    # bulge stars) as dm (docs/ics.md says how to map them to stars)
+    assert float(s.dm["mass"].sum().in_units("g")) == pytest.approx(want[1] + want[2] + want[3], rel=1e-5)
