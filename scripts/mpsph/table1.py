@@ -382,6 +382,9 @@ def markdown(results: list[RunResult], t_gyr: float) -> str:
             lines.append(f"| {r.label} | S06 | 1.0 | {p.log10_mvir:g} | {p.n_gas} | {p.n_gas} | "
                          f"{_fmt(p.eps_c, 1, '–')} | {p.mstar_over_mbar:.3f} | {p.munbound_over_mbar:.3f} | "
                          f"{p.fmet_hot:.3f} | {p.fmet_stars:.3f} |")
+            d = differences(r)
+            lines.append(f"| {r.label} | mpsph − S06 | | | | | | "
+                         + " | ".join("—" if d[k] is None else f"{d[k]:+.3f}" for k in DIFF_COLUMNS) + " |")
     lines += ["", "Definitions (physics.md §9): M_bar = gas + stars formed during the run; unbound = "
               "½|v − v_cm|² + Φ > 0 with v_cm the centre-of-mass velocity of all particles (dark matter "
               "included) and Φ the snapshot's Potential, thermal energy not counted; hot = "
@@ -414,6 +417,19 @@ def markdown(results: list[RunResult], t_gyr: float) -> str:
     return "\n".join(lines) + "\n"
 
 
+DIFF_COLUMNS = ("mstar_over_mbar", "munbound_over_mbar", "fmet_hot", "fmet_stars")
+
+
+def differences(r: RunResult) -> dict[str, float | None]:
+    """mpsph − S06 for the four columns (None without a paper row or a measured value)."""
+    out = {}
+    for k in DIFF_COLUMNS:
+        mine = getattr(r.fractions, k)
+        theirs = None if r.paper is None else getattr(r.paper, k)
+        out[k] = None if mine is None or theirs is None else mine - theirs
+    return out
+
+
 CSV_COLUMNS = (
     "run", "label", "snapshot", "t_code", "t_gyr", "hubble", "eps_c", "decoupling_alpha", "a_crit",
     "n_gas_initial", "n_gas", "n_star", "n_dark", "log10_mtot_msun_h", "m_total", "m_bar", "m_star",
@@ -422,6 +438,7 @@ CSV_COLUMNS = (
     "sfr_integral_msun", "stellar_mass_formed_msun",
     "paper_log10_mvir_msun_h", "paper_n_gas", "paper_eps_c", "paper_mstar_over_mbar",
     "paper_munbound_over_mbar", "paper_fmet_hot", "paper_fmet_stars",
+    *(f"diff_{k}" for k in DIFF_COLUMNS),
 )
 
 
@@ -446,6 +463,7 @@ def csv_text(results: list[RunResult]) -> str:
             num(s.integral_msun if s else None), num(s.formed_msun if s else None),
             *(("",) * 7 if p is None else (num(p.log10_mvir), p.n_gas, num(p.eps_c), num(p.mstar_over_mbar),
                                            num(p.munbound_over_mbar), num(p.fmet_hot), num(p.fmet_stars))),
+            *(num(v) for v in differences(r).values()),
         ])
     return buf.getvalue()
 

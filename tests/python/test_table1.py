@@ -180,6 +180,11 @@ def test_no_metals_print_na(tmp_path):
     assert measured.endswith("| 0.231 | 0.308 | n/a | n/a |")
     row = next(csv.DictReader(table1.csv_text([r]).splitlines()))
     assert row["fmet_hot"] == row["fmet_stars"] == "n/a" and row["paper_fmet_stars"] == "0.557"
+    # the difference to the paper: 3/13 - 0.581 and 4/13 - 0.025 (row "mpsph − S06"), none for n/a
+    diff = [ln for ln in table1.markdown([r], 1.0).splitlines() if ln.startswith("| D12 | mpsph − S06 |")][0]
+    assert diff.endswith(f"| {3 / 13 - 0.581:+.3f} | {4 / 13 - 0.025:+.3f} | — | — |")
+    assert float(row["diff_mstar_over_mbar"]) == pytest.approx(3 / 13 - 0.581, rel=1e-12)
+    assert row["diff_fmet_hot"] == ""
 
 
 def test_missing_potential_leaves_unbound_out_and_says_so(tmp_path):
