@@ -238,7 +238,9 @@ void Simulation::write_snapshot(const std::string& label) {
 
 bool Simulation::progress_due() const {
   if (progress_every_ > 0) return steps_ % std::uint64_t(progress_every_) == 0;
-  return wall_seconds() - last_progress_wall_ >= progress_interval_;
+  // The progress line holds collectives: rank 0's clock decides for every
+  // rank (each rank's own clock let them disagree and deadlock under load).
+  return comm_.any(comm_.root() && wall_seconds() - last_progress_wall_ >= progress_interval_);
 }
 
 void Simulation::write_progress_line() {

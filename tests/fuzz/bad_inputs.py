@@ -501,7 +501,9 @@ def only_crash_snapshot(d):
     assert names == ["crash_step0.hdf5"], names
 
 
-@case("run_acceleration_beyond_float32", 1, r"particle ID 1 \(type 0\) at \(.*\): Acceleration = .*e\+\d+ at t = 0 "
+# (the potential, written since 41b41a1 at the snapshot's own time, is beyond
+# float32 too and is checked first: either field named is the right message)
+@case("run_acceleration_beyond_float32", 1, r"particle ID 1 \(type 0\) at \(.*\): (Potential|Acceleration) = .*e\+\d+ at t = 0 "
       r"cannot be written to .*out/snapshot_000\.hdf5 \(beyond float32\); diagnostic snapshot .*crash_step0\.hdf5",
       command="run", after=only_crash_snapshot, keys={"GravityOn": "1"})
 def _(d):
