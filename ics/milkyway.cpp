@@ -169,18 +169,22 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   d.hot_u_centre = hot_t.p_over_rho(1e-2 * disc.Rd) / constants::gamma_minus_1;
   d.hot_T_r200 = units.gas_temperature(hot_t.p_over_rho(r200) / constants::gamma_minus_1);
 
-  // ---- dark halo (type 1)
-  {
-    const ComponentMoments mom = jeans_moments(grid, dR, [&](double R, double z) { return halo.density(std::hypot(R, z)); }, false);
-    for (std::size_t i = 0; i < d.n_halo; ++i) {
-      if (mirror(ic.types[1], i)) continue;
-      const double r = halo.radius_of_fraction(draw.u() * f_halo);
+  // ---- dark halo (type 1) and bulge (type 3): spherical, non-rotating,
+  // drawn in mirrored pairs (mirror()) so that their net motion vanishes
+  auto sample_spheroid = [&](const auto& profile, std::size_t n, int type, double fraction, double mass) {
+    if (n == 0) return;
+    const ComponentMoments mom =
+        jeans_moments(grid, dR, [&](double R, double z) { return profile.density(std::hypot(R, z)); }, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (mirror(ic.types[type], i)) continue;
+      const double r = profile.radius_of_fraction(draw.u() * fraction);
       double R, z, p, vR, vp, vz;
       const Vec3 x = random_point(r, draw, R, z, p);
       bounded(R, z, std::sqrt(std::max(0.0, mom.sigma2(R, z))), std::sqrt(std::max(0.0, mom.sigma_phi2(R, z))), 0.0, vR, vp, vz);
-      add(ic.types[1], x, cartesian_velocity(p, vR, vp, vz), d.m_halo);
+      add(ic.types[type], x, cartesian_velocity(p, vR, vp, vz), mass);
     }
-  }
+  };
+  sample_spheroid(halo, d.n_halo, 1, f_halo, d.m_halo);
   // ---- old stellar disc (type 2)
   const ComponentMoments dmom = jeans_moments(grid, dR, [&](double R, double z) { return disc.density(R, z); }, true);
   for (std::size_t i = 0; i < d.n_disc; ++i) {
@@ -192,17 +196,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
     add(ic.types[2], {R * std::cos(p), R * std::sin(p), z}, cartesian_velocity(p, vR, vp, vz), d.m_disc);
   }
   // ---- bulge (type 3)
-  if (d.n_bulge) {
-    const ComponentMoments mom = jeans_moments(grid, dR, [&](double R, double z) { return bulge.density(std::hypot(R, z)); }, false);
-    for (std::size_t i = 0; i < d.n_bulge; ++i) {
-      if (mirror(ic.types[3], i)) continue;
-      const double r = bulge.radius_of_fraction(draw.u() * f_bulge);
-      double R, z, p, vR, vp, vz;
-      const Vec3 x = random_point(r, draw, R, z, p);
-      bounded(R, z, std::sqrt(std::max(0.0, mom.sigma2(R, z))), std::sqrt(std::max(0.0, mom.sigma_phi2(R, z))), 0.0, vR, vp, vz);
-      add(ic.types[3], x, cartesian_velocity(p, vR, vp, vz), d.m_bulge);
-    }
-  }
+  sample_spheroid(bulge, d.n_bulge, 3, f_bulge, d.m_bulge);
   centre(gas, 0, d.n_gas);
   centre(gas, d.n_gas, gas.size());
   for (int t = 1; t <= 3; ++t) centre(ic.types[t], 0, ic.types[t].size());
