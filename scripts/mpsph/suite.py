@@ -21,12 +21,12 @@ naming the folder, as the commands report them.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from .table1 import RunResult, measure_run
+from .timeseries import csv_cell, write_csv as timeseries_write_csv
 
 HIGH_RES_SUFFIX = "-H"
 # Paper line styles (S06 Figs 10-12): no feedback solid, ε_c = 0.1 dotted, 0.5 dashed, 0.9 dash-dotted.
@@ -125,20 +125,14 @@ def line_style(eps_c: float | None):
 
 
 def num(x) -> str:
-    """CSV number: full precision, empty for None."""
-    if x is None:
-        return ""
-    if isinstance(x, bool):
-        return str(int(x))
-    return repr(float(x)) if isinstance(x, float) or not isinstance(x, int) else str(x)
+    """CSV number (timeseries.csv_cell; booleans as 0/1)."""
+    return str(int(x)) if isinstance(x, bool) else csv_cell(x)
 
 
 def write_csv(path, columns, rows) -> None:
-    with Path(path).open("w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(columns)
-        for row in rows:
-            w.writerow([row[c] if isinstance(row[c], str) else num(row[c]) for c in columns])
+    """``rows`` of dicts keyed by ``columns`` (timeseries.write_csv takes them in order)."""
+    timeseries_write_csv(path, columns, ([row[c] if isinstance(row[c], str) else num(row[c]) for c in columns]
+                                         for row in rows))
 
 
 def csv_path(png) -> Path:

@@ -202,8 +202,8 @@ def add_run_arguments(ap: argparse.ArgumentParser, default_out: str) -> None:
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run output directories")
     ap.add_argument("--out", default=default_out,
                     help=f"PNG to write (default {default_out}); the CSV goes next to it, same stem")
-    ap.add_argument("--label", nargs="*", default=[], metavar="LABEL",
-                    help="one per RUN_DIR, in order ('-' keeps the directory name)")
+    ap.add_argument("--label", action="append", default=[], metavar="LABEL",
+                    help="one per RUN_DIR, in order, repeated as table1's ('-' keeps the directory name)")
 
 
 def read_runs_or_exit(ap: argparse.ArgumentParser, args, require: dict[str, str] | None = None) -> list[RunSeries]:
@@ -224,7 +224,8 @@ def read_runs_or_exit(ap: argparse.ArgumentParser, args, require: dict[str, str]
     return out
 
 
-def _cell(v) -> str:
+def csv_cell(v) -> str:
+    """A CSV cell: text as it is, integers plain, floats at full precision, None/NaN empty."""
     if v is None:
         return ""
     if isinstance(v, (str, Path)):
@@ -241,7 +242,7 @@ def write_csv(path, columns, rows) -> None:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(columns)
         for r in rows:
-            w.writerow([_cell(v) for v in r])
+            w.writerow([csv_cell(v) for v in r])
 
 
 def snapshot_columns(s: RunSeries, k: int) -> list:

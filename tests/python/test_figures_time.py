@@ -198,7 +198,7 @@ def test_figure6_csv_has_every_column_by_hand_and_the_png(tmp_path, capsys):
     out = tmp_path / "figs" / "f6.png"
     out.parent.mkdir()
     assert figure6.main([str(tmp_path / "F12-0.5"), str(tmp_path / "D12"), "--out", str(out),
-                         "--label", "-", "D12 (no feedback)"]) == 0
+                         "--label", "-", "--label", "D12 (no feedback)"]) == 0
     assert "wrote" in capsys.readouterr().out
     assert is_png(out)
     lines = (tmp_path / "figs" / "f6.csv").read_text().splitlines()
