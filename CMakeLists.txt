@@ -44,15 +44,14 @@ if(MPSPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Provenance baked into the binary and the snapshots' /Header.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE MPSPH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git log -1 --format=%cd --date=iso WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE MPSPH_GIT_DATE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MPSPH_GIT_COMMIT)
-  set(MPSPH_GIT_COMMIT "unknown")
-  set(MPSPH_GIT_DATE "unknown")
-endif()
+# Provenance baked into the binary and the snapshots' /Header: regenerated at
+# every build (cmake/git_version.cmake), not only when CMake configures.
+set(MPSPH_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/mpsph_git_version.hpp)
+add_custom_target(mpsph_git_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${MPSPH_VERSION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${MPSPH_VERSION_HEADER}
+  COMMENT "" VERBATIM)
 
 # One static library per area, sources picked up from src/<area>/ so that a new
 # file needs no CMake edit. Dependencies follow architecture.md:
@@ -79,8 +78,9 @@ function(mpsph_area name)
 endfunction()
 
 mpsph_area(core LIBS MPI::MPI_CXX GSL::gsl Eigen3::Eigen)
-target_compile_definitions(mpsph_core PRIVATE
-  MPSPH_VERSION="${PROJECT_VERSION}" MPSPH_GIT_COMMIT="${MPSPH_GIT_COMMIT}" MPSPH_GIT_DATE="${MPSPH_GIT_DATE}")
+target_compile_definitions(mpsph_core PRIVATE MPSPH_VERSION="${PROJECT_VERSION}")
+target_include_directories(mpsph_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(mpsph_core mpsph_git_version)
 mpsph_area(io DEPS core LIBS ${HDF5_C_LIBRARIES} INCLUDES ${HDF5_INCLUDE_DIRS})
 mpsph_area(domain DEPS core)
 mpsph_area(tree DEPS core domain)
