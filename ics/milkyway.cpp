@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <random>
 
+#include <gsl/gsl_sf_gamma.h>
+
 #include "ic_tools.hpp"
 #include "milkyway_jeans.hpp"
 #include "mpsph/core/constants.hpp"
@@ -94,6 +96,29 @@ bool mirror(TypeParticles& t, std::size_t i) {
   return true;
 }
 
+// Factor w such that an isotropic Gaussian of dispersion w sigma per axis,
+// truncated at |v| < v_max, has <v^2> = 3 sigma^2:
+//   <v^2 | v < V> = 3 s^2 P(5/2, x) / P(3/2, x),  x = V^2 / (2 s^2), s = w sigma
+// (P: regularised lower incomplete gamma). It rises with w towards 3 V^2 / 5
+// (uniform in the ball), so beyond sigma^2 = V^2 / 5 no w exists: capped at
+// kMaxWidening (counted and printed).
+constexpr double kMaxWidening = 30.0;
+double spheroid_widening(double sigma2, double vmax2) {
+  if (!(sigma2 > 0) || !(vmax2 > 0)) return 1.0;
+  auto moment = [&](double w) {
+    const double x = vmax2 / (2.0 * w * w * sigma2);
+    return w * w * gsl_sf_gamma_inc_P(2.5, x) / gsl_sf_gamma_inc_P(1.5, x);  // in units of sigma^2
+  };
+  if (5.0 * sigma2 >= vmax2 || moment(kMaxWidening) < 1.0) return kMaxWidening;
+  double lo = 1.0, hi = kMaxWidening;
+  if (moment(lo) >= 1.0) return 1.0;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (moment(mid) < 1.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 std::size_t scaled_count(std::size_t n, double factor) {
@@ -103,6 +128,7 @@ std::size_t scaled_count(std::size_t n, double factor) {
 
 MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   if (!(o.scale_particles > 0)) throw Error("milkyway: --scale-particles must be > 0");
+  if (!(o.velocity_scale >= 0)) throw Error("milkyway: --velocity-scale must be >= 0");
   if (!(o.halo_rmax >= 1)) throw Error("milkyway: --halo-rmax (in r200) must be >= 1");
   const double G = o.G > 0 ? o.G : units.G();
   const MassModel model(o, G);
@@ -111,6 +137,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   const PotentialGrid grid = make_potential_grid(model, o.grid_cells, rmax);
   const GridField dR = grid.field(grid.dR, true);
   const GridField phi = grid.field(grid.phi, true);
+  const GridField dz = grid.field(grid.dz, true);
   const Disc& disc = model.disc();
   const Spherical &halo = model.halo(), &bulge = model.bulge(), &hot = model.hot();
 
@@ -135,14 +162,27 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   d.m_hot = d.n_hot ? hot.mass / double(d.n_hot) : 0;
 
   const double eps_v = 0.95;  // speeds capped at 0.95 v_esc (redrawn), as SDH05/MakeNewDisk do
+  // Velocities are Gaussian with the Jeans moments, redrawn above eps_v v_esc.
+  // For the non-rotating spheroids the redraw would remove the fast tail and
+  // with it several per cent of <v^2> (the halo's kinetic energy came out 5-7 %
+  // below virial, and it contracted: docs/ics.md §6), so their Gaussian is
+  // widened until the truncated one has the Jeans second moment
+  // (spheroid_widening). The disc's streaming motion keeps it far from v_esc.
+  std::size_t n_capped = 0;
   auto bounded = [&](double R, double z, double s_R, double s_phi, double mean_phi, double& vR, double& vp,
                      double& vz) {
-    const double vesc2 = -2.0 * phi(R, z);
+    const double vmax2 = -2.0 * eps_v * eps_v * phi(R, z);
+    if (mean_phi == 0.0) {
+      const double w = spheroid_widening((2.0 * s_R * s_R + s_phi * s_phi) / 3.0, vmax2);
+      if (w >= kMaxWidening) ++n_capped;
+      s_R *= w;
+      s_phi *= w;
+    }
     for (int tries = 0; tries < 1000; ++tries) {
       vR = s_R * draw.n();
       vz = s_R * draw.n();
       vp = mean_phi + s_phi * draw.n();
-      if (vR * vR + vz * vz + vp * vp < eps_v * eps_v * vesc2) return;
+      if (vR * vR + vz * vz + vp * vp < vmax2) return;
     }
   };
 
@@ -201,6 +241,10 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   centre(gas, d.n_gas, gas.size());
   for (int t = 1; t <= 3; ++t) centre(ic.types[t], 0, ic.types[t].size());
   remove_centre_of_mass_motion(ic);  // (already at rest at the origin; kept for rounding)
+  if (o.velocity_scale != 1.0)
+    for (TypeParticles& t : ic.types)
+      for (auto& v : t.vel)
+        for (double& c : v) c *= o.velocity_scale;
   assign_sequential_ids(ic);
 
   // ---- diagnostics
@@ -215,6 +259,23 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   d.mass_disc = sum(ic.types[2], 0, d.n_disc);
   d.mass_bulge = sum(ic.types[3], 0, d.n_bulge);
   d.r200 = r200;
+  d.n_widening_capped = n_capped;
+  // 2K / |W| with W = -sum m x . grad Phi: 1 for a component in equilibrium in
+  // the model potential (untruncated; the halo's edge at rmax lowers |W| a little).
+  auto virial = [&](const TypeParticles& t) {
+    double k2 = 0, w = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const Vec3& x = t.pos[i];
+      const Vec3& v = t.vel[i];
+      const double R = std::hypot(x[0], x[1]), z = x[2];
+      k2 += t.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      w += t.mass[i] * (R * dR(R, std::abs(z)) + std::abs(z) * dz(R, std::abs(z)));
+    }
+    return w > 0 ? k2 / w : 0.0;
+  };
+  d.virial_halo = virial(ic.types[1]);
+  d.virial_disc = virial(ic.types[2]);
+  d.virial_bulge = virial(ic.types[3]);
   d.v200 = model.v200();
   d.m200 = model.m200();
   d.halo_scale = halo.scale;
@@ -287,9 +348,11 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
                 "  (halo and bulge drawn inside %.4g h^-1 kpc hold %.4f and %.4f of their model masses)\n"
                 "  gas disc T = %.4g K (u = %.4g); hot halo T = %.4g K at 0.01 R_d, %.4g K at r200\n"
                 "  Toomre Q of the stellar disc: min %.3f at R = %.3g h^-1 kpc; Q(2.5 R_d) = %.3f (model), %.3f (particles)\n"
+                "  2K/|W| in the model potential: halo %.4f, disc %.4f, bulge %.4f (%zu spheroid particles at the v_esc cap)\n"
                 "  rotation curve V_c(R, z=0) [km/s]:\n     R   total   halo   disc    gas  bulge    hot\n",
                 rmax, f_halo, f_bulge, o.gas_temperature, u_disc, units.gas_temperature(d.hot_u_centre), d.hot_T_r200,
-                d.q_min, d.r_q_min, d.q_25, d.q_25_particles);
+                d.q_min, d.r_q_min, d.q_25, d.q_25_particles, d.virial_halo, d.virial_disc, d.virial_bulge,
+                d.n_widening_capped);
   rep += buf;
   for (std::size_t k = 0; k < d.rc_radii.size(); ++k) {
     std::snprintf(buf, sizeof buf, "  %5.4g %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f\n", d.rc_radii[k], d.rc_total[k],
@@ -313,6 +376,10 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   a["ComponentCounts_Halo_Disc_GasDisc_Bulge_HotHalo"] = {double(d.n_halo), double(d.n_disc), double(d.n_gas),
                                                         double(d.n_bulge), double(d.n_hot)};
   a["ToomreQMin"] = {d.q_min};
+  a["VirialRatioHalo"] = {d.virial_halo};
+  a["VirialRatioDisc"] = {d.virial_disc};
+  a["VirialRatioBulge"] = {d.virial_bulge};
+  a["VelocityScale"] = {o.velocity_scale};
   a["ToomreQMinRadius"] = {d.r_q_min};
   a["ToomreQ_2p5Rd"] = {d.q_25};
   a["ToomreQ_2p5Rd_Particles"] = {d.q_25_particles};

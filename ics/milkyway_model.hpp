@@ -35,6 +35,7 @@ struct MilkyWayOptions {
   std::size_t n_halo = 30000, n_disc = 23400, n_gas = 19500, n_bulge = 8667, n_hot = 29500;
   double scale_particles = 1.0;     // multiplies every particle number
   std::size_t grid_cells = 256;     // nodes per axis of the (R, z) grid
+  double velocity_scale = 1.0;      // multiplies every velocity: 1 for equilibrium; < 1 a test that must fail
   std::uint64_t seed = 1;
   double G = 0;                     // <= 0: Units{}.G()
 };

@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
             {"n-hot", num(m.n_hot, "hot halo gas particles")},
             {"scale-particles", num(m.scale_particles, "multiplies every particle number")},
             {"grid", num(m.grid_cells, "nodes per axis of the (R, z) potential grid")},
+            {"velocity-scale", num(m.velocity_scale, "multiplies every velocity (1: equilibrium; e.g. 0.7: out of equilibrium, for tests)")},
             {"seed", num(m.seed, "random seed")}};
       },
       [&] {

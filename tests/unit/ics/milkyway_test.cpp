@@ -200,6 +200,34 @@ TEST(MilkyWayIC, JeansDispersionOfAHernquistSphereMatchesHernquist1990) {
     }
 }
 
+// The realised particles, not only the model, must carry the Jeans moments:
+// Gaussians redrawn above 0.95 v_esc lost 3-7 % of <v^2> at r > a/3 (and the
+// halo contracted in the equilibrium runs) until the widening of milkyway.cpp.
+TEST(MilkyWayIC, SampledHaloParticlesCarryTheJeansSecondMoment) {
+  MilkyWayOptions o = halo_only();
+  o.n_halo = 200000;
+  const MilkyWayResult r = make_milkyway(o);
+  const TypeParticles& h = r.particles.types[1];
+  const MassModel m(o, G);
+  const double a = m.halo().scale, unit = G * m.halo().mass / a;
+  for (auto [lo, hi] : {std::pair{0.15, 0.5}, {0.5, 1.5}, {1.5, 4.0}}) {
+    double v2 = 0, s2 = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      const auto& x = h.pos[i];
+      const double rr = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / a;
+      if (rr < lo || rr >= hi) continue;
+      const auto& v = h.vel[i];
+      v2 += v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+      s2 += 3.0 * hernquist_sigma2(rr) * unit;
+      ++n;
+    }
+    ASSERT_GT(n, 10000u);
+    // Poisson noise of <v^2> over n: sqrt(2/3n) < 0.5 %
+    EXPECT_NEAR(v2 / s2, 1.0, 0.015) << "r/a in [" << lo << ", " << hi << "), n = " << n;
+  }
+}
+
 TEST(MilkyWayIC, HotHaloTemperatureInAHernquistHaloMatchesTheClosedForm) {
   // A hot halo of 1e-6 of the halo mass: its self-gravity changes T by ~1e-6.
   const MassModel m(halo_only(1e-6), G);
