@@ -84,16 +84,56 @@ void centre(TypeParticles& t, std::size_t b, std::size_t e) {
     }
 }
 
-// Non-rotating spheres are drawn in antithetic pairs (x, v), (-x, v): a
-// valid sample of a non-rotating axisymmetric model (v_R, v_phi flip sign,
-// their moments are even), with exactly zero centre of mass and angular
-// momentum. Without it the halo's random net L (from its particles far out)
-// was 4 times the disc's for the quarter-resolution IC. Odd i: the mirror of i - 1.
+// Non-rotating spheres are drawn in antithetic pairs (x, v), (-x, -v): a
+// valid sample of a non-rotating model (its DF is even in x and in v), with
+// zero centre of mass and zero momentum inside every sphere about the centre.
+// The first version kept v, (-x, v), which zeroes the net angular momentum
+// instead but doubles the net momentum: the inner 10 h^-1 kpc of the halo
+// moved at ~15 km/s against the disc, and halo, bulge and disc sloshed by
+// 0.5-1.5 h^-1 kpc in the first 0.1 Gyr (docs/validation.md). The pairs' net
+// L (from the far particles) is removed by remove_spin(). Odd i: the mirror of i - 1.
 bool mirror(TypeParticles& t, std::size_t i) {
   if (i % 2 == 0) return false;
   const Vec3 x = t.pos.back(), v = t.vel.back();
-  add(t, {-x[0], -x[1], -x[2]}, v, t.mass.back());
+  add(t, {-x[0], -x[1], -x[2]}, {-v[0], -v[1], -v[2]}, t.mass.back());
   return true;
+}
+
+// Subtracts the solid-body rotation Omega x x with I Omega = L, so that the
+// particles [b, e) have no net angular momentum. Odd in x: the pairs of
+// mirror() keep their zero momentum. (Omega is set by the far particles,
+// which dominate both L and I: ~1e-3 km/s at 10 h^-1 kpc for the default halo.)
+void remove_spin(TypeParticles& t, std::size_t b, std::size_t e) {
+  double L[3] = {0, 0, 0}, I[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (std::size_t k = b; k < e; ++k) {
+    const Vec3 &x = t.pos[k], &v = t.vel[k];
+    const double m = t.mass[k], r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+    L[0] += m * (x[1] * v[2] - x[2] * v[1]);
+    L[1] += m * (x[2] * v[0] - x[0] * v[2]);
+    L[2] += m * (x[0] * v[1] - x[1] * v[0]);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) I[i][j] += m * ((i == j ? r2 : 0.0) - x[i] * x[j]);
+  }
+  // Omega = I^-1 L by Cramer's rule (I is symmetric positive definite for >= 3 non-collinear particles)
+  auto det3 = [](const double a[3][3]) {
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  };
+  const double D = det3(I);
+  if (!(std::abs(D) > 0)) return;
+  double w[3];
+  for (int c = 0; c < 3; ++c) {
+    double A[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) A[i][j] = j == c ? L[i] : I[i][j];
+    w[c] = det3(A) / D;
+  }
+  for (std::size_t k = b; k < e; ++k) {
+    const Vec3& x = t.pos[k];
+    t.vel[k][0] -= w[1] * x[2] - w[2] * x[1];
+    t.vel[k][1] -= w[2] * x[0] - w[0] * x[2];
+    t.vel[k][2] -= w[0] * x[1] - w[1] * x[0];
+  }
 }
 
 // Factor w such that an isotropic Gaussian of dispersion w sigma per axis,
@@ -225,6 +265,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
     }
   };
   sample_spheroid(halo, d.n_halo, 1, f_halo, d.m_halo);
+  remove_spin(ic.types[1], 0, ic.types[1].size());
   // ---- old stellar disc (type 2)
   const ComponentMoments dmom = jeans_moments(grid, dR, [&](double R, double z) { return disc.density(R, z); }, true);
   for (std::size_t i = 0; i < d.n_disc; ++i) {
@@ -237,6 +278,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   }
   // ---- bulge (type 3)
   sample_spheroid(bulge, d.n_bulge, 3, f_bulge, d.m_bulge);
+  remove_spin(ic.types[3], 0, ic.types[3].size());
   centre(gas, 0, d.n_gas);
   centre(gas, d.n_gas, gas.size());
   for (int t = 1; t <= 3; ++t) centre(ic.types[t], 0, ic.types[t].size());

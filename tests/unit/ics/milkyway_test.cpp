@@ -228,6 +228,38 @@ TEST(MilkyWayIC, SampledHaloParticlesCarryTheJeansSecondMoment) {
   }
 }
 
+// Halo and bulge: no net momentum inside any sphere about the centre (a net
+// drift of the inner halo against the disc made the components slosh by
+// ~1 h^-1 kpc) and no net angular momentum (the far particles' random L).
+TEST(MilkyWayIC, SpheroidsHaveNoNetMomentumInsideAnyRadiusAndNoNetSpin) {
+  const ICParticles& ic = defaults().particles;
+  for (int type : {1, 3}) {
+    const TypeParticles& t = ic.types[type];
+    for (double rmax : {2.0, 10.0, 50.0, 1e9}) {
+      double p[3] = {0, 0, 0}, L[3] = {0, 0, 0}, scale = 0, lscale = 0;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const auto &x = t.pos[i], &v = t.vel[i];
+        if (std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) >= rmax) continue;
+        const double m = t.mass[i];
+        for (int k = 0; k < 3; ++k) p[k] += m * v[k];
+        L[0] += m * (x[1] * v[2] - x[2] * v[1]);
+        L[1] += m * (x[2] * v[0] - x[0] * v[2]);
+        L[2] += m * (x[0] * v[1] - x[1] * v[0]);
+        scale += m * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        lscale += m * std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) *
+                  std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      }
+      ASSERT_GT(scale, 0) << "type " << type << " r < " << rmax;
+      // 1e-3, not rounding: an odd count leaves one particle unpaired, and putting
+      // the component at rest at the origin shifts the pairs by its x / N (the
+      // (-x, v) pairs of the first version gave ~5e-2 inside 10 h^-1 kpc)
+      for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(p[k]) / scale, 1e-3) << "type " << type << " r < " << rmax;
+      if (rmax > 1e8)
+        for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(L[k]) / lscale, 1e-8) << "type " << type;
+    }
+  }
+}
+
 TEST(MilkyWayIC, HotHaloTemperatureInAHernquistHaloMatchesTheClosedForm) {
   // A hot halo of 1e-6 of the halo mass: its self-gravity changes T by ~1e-6.
   const MassModel m(halo_only(1e-6), G);
