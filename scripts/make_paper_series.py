@@ -145,24 +145,24 @@ def suite_rows():
     return rows
 
 
-def suite_param_text(name, logm, ngas, eps_c):
+def suite_param_text(name, logm, ngas, eps_c, efficiency=0.1, source="Table 1"):
     p = run_parameters(logm, ngas)
     p["OutputDir"] = "runs/paper/" + name
     # (six digits, as the D12 and F12 files measured in docs/validation.md have them)
     t_table = float("%.6g" % (SUITE_END_GYR / TIME_UNIT_GYR))
-    end_gyr = SUITE_LONG_END_GYR if name in SUITE_LONG_ROWS else SUITE_END_GYR
+    end_gyr = SUITE_LONG_END_GYR if name in SUITE_LONG_ROWS or source != "Table 1" else SUITE_END_GYR
     p["TimeMax"] = float("%.6g" % (end_gyr / TIME_UNIT_GYR))
     p["TimeBetSnapshot"] = t_table * SUITE_SNAPSHOT_GYR / SUITE_END_GYR
     keys = list(p.items())
     at = [k for k, _ in keys].index("TimeOfFirstSnapshot") + 1
     keys[at:at] = [("TimeBetStatistics", t_table * SUITE_STATISTICS_GYR / SUITE_END_GYR), ("ProgressEvery", 500)]
-    keys += PHYSICS_KEYS
+    keys += [(k, efficiency if k == "StarFormationEfficiency" else v) for k, v in PHYSICS_KEYS]
     if eps_c is not None:
         keys += [(k, eps_c if v is None else v) for k, v in FEEDBACK_KEYS]
     what = ("no energy feedback" if eps_c is None else
             "supernova energy feedback (eps_c = %g, eps_r = 0, 10^51 erg per SN)" % eps_c)
-    lines = ["%% S06 run %s (Table 1): M = 10^%g h^-1 Msun, N_gas = N_DM = %d, metal-dependent cooling," % (name, logm, ngas),
-             "% star formation (c = 0.1), chemical enrichment by SNII and SNIa, multiphase decoupling (alpha = 50),",
+    lines = ["%% S06 run %s (%s): M = 10^%g h^-1 Msun, N_gas = N_DM = %d, metal-dependent cooling," % (name, source, logm, ngas),
+             "%% star formation (c = %g), chemical enrichment by SNII and SNIa, multiphase decoupling (alpha = 50)," % efficiency,
              "%% %s. To %.1f h^-1 Gyr (code time unit %.5f h^-1 Gyr), snapshots every %.2f h^-1 Gyr."
              % (what, end_gyr, TIME_UNIT_GYR, SUITE_SNAPSHOT_GYR),
              "% Written by scripts/make_paper_series.py; run the series with scripts/paper-suite.",
@@ -172,6 +172,47 @@ def suite_param_text(name, logm, ngas, eps_c):
     width = 24
     for key, value in keys:
         lines.append("%-*s  %s" % (width, key, format_value(value)))
+    return "\n".join(lines) + "\n"
+
+
+# --- S06 section 4 (Fig. 13): F12-0.5 (it is Table 1's row, c = 0.1) again with
+# c = 0.01, and the Milky-Way galaxy of docs/ics.md section 6 with c = 0.1 and
+# 0.01; eps_r = 0, eps_c = 0.5, alpha = 50 as the F rows. To 1.5 h^-1 Gyr, read
+# as code time as for every other S06 time (physics.md section 9).
+SECTION4_COLLAPSE = [("F12-0.5-c0.01", 12.0, 9000, 0.5, 0.01)]
+SECTION4_MILKYWAY = [("MW-c0.1", 0.1), ("MW-c0.01", 0.01)]
+MILKYWAY_IC = "runs/paper/ics/milkyway.hdf5"
+# S06 section 4 softenings (h^-1 kpc): gas 0.16, dark halo 0.32, disc, bulge and new stars 0.2
+MILKYWAY_SOFTENINGS = [("SofteningComovingClass0", 0.16), ("SofteningComovingClass1", 0.32),
+                       ("SofteningComovingClass2", 0.2), ("SofteningComovingClass3", 0.2),
+                       ("SofteningComovingClass4", 0.2)]
+
+
+def milkyway_param_text(name, efficiency):
+    end = float("%.6g" % (SUITE_LONG_END_GYR / TIME_UNIT_GYR))
+    every = float("%.6g" % (SUITE_SNAPSHOT_GYR / TIME_UNIT_GYR))
+    keys = []
+    for key, fixed in PARAM_KEYS:
+        if key.startswith("Softening"):
+            continue
+        keys.append((key, {"InitCondFile": MILKYWAY_IC, "OutputDir": "runs/paper/" + name, "TimeMax": end,
+                           "TimeBetSnapshot": every}.get(key, fixed)))
+        if key == "TimeOfFirstSnapshot":
+            keys += [("TimeBetStatistics", every), ("ProgressEvery", 500)]
+        if key == "ArtBulkViscConst":
+            keys += MILKYWAY_SOFTENINGS
+    keys += [(k, efficiency if k == "StarFormationEfficiency" else v) for k, v in PHYSICS_KEYS]
+    keys += [(k, 0.5 if v is None else v) for k, v in FEEDBACK_KEYS]
+    lines = ["%% S06 section 4 run %s: the Milky-Way galaxy (SDH05 method, docs/ics.md section 6) with" % name,
+             "%% metal-dependent cooling, star formation (c = %g), enrichment, decoupling (alpha = 50)," % efficiency,
+             "%% supernova energy feedback (eps_c = 0.5, eps_r = 0, 10^51 erg per SN). To %.1f h^-1 Gyr, snapshots every %.2f."
+             % (SUITE_LONG_END_GYR, SUITE_SNAPSHOT_GYR),
+             "% Written by scripts/make_paper_series.py; run with scripts/paper-suite.",
+             "% ICs:   mpsph-ic milkyway --output " + MILKYWAY_IC,
+             "%% Run:   mpsph run params/paper/%s.param" % name,
+             "%% Fig13: PYTHONPATH=scripts python3 -m mpsph.kennicutt runs/paper/%s" % name]
+    for key, value in keys:
+        lines.append("%-*s  %s" % (24, key, format_value(value)))
     return "\n".join(lines) + "\n"
 
 
@@ -196,6 +237,15 @@ def main():
         path = os.path.join(args.outdir, name + ".param")
         with open(path, "w") as f:
             f.write(suite_param_text(name, logm, ngas, eps_c))
+        print("wrote", os.path.normpath(path))
+    for name, logm, ngas, eps_c, efficiency in SECTION4_COLLAPSE:
+        with open(os.path.join(args.outdir, name + ".param"), "w") as f:
+            f.write(suite_param_text(name, logm, ngas, eps_c, efficiency, source="section 4"))
+        print("wrote", os.path.normpath(os.path.join(args.outdir, name + ".param")))
+    for name, efficiency in SECTION4_MILKYWAY:
+        path = os.path.join(args.outdir, name + ".param")
+        with open(path, "w") as f:
+            f.write(milkyway_param_text(name, efficiency))
         print("wrote", os.path.normpath(path))
     sh = os.path.join(args.outdir, "make_ics.sh")
     with open(sh, "w") as f:
