@@ -46,6 +46,9 @@ Section 4 (second CSV, and a Markdown table on stdout), per run and time:
   |z| < ``--disc-zmax`` 2 h^-1 kpc (Figure 1's disc slab) in the disc frame,
   over the same mass in the run's first snapshot ("initial cold disc gas").
   S06 (Milky-Way runs): 30/17/11 % for c = 0.1, 81/67/54 % for c = 0.01.
+  A run whose first snapshot holds less than 10 % of its gas in that cold
+  disc (a collapse, which starts as a sphere) gets no disc fraction and no
+  S06 numbers (they are the Milky-Way runs'), with a note.
 - f_met^hot: Table 1's metal mass in A >= A_crit gas over metals in gas +
   stars (S06: 51 % for c = 0.01 at 1.5 Gyr); and the unbound share of that hot
   gas, by mass and by metal mass, with Table 1's unbound (½|v - v_cm|² + Φ > 0,
@@ -98,6 +101,7 @@ MARKERS = ("^", "s", "D", "o", "v", "p", "*")
 # S06 section 4, Milky-Way runs: {c: {t: fraction of the initial cold disc gas in the disc}},
 # and the c = 0.01 numbers at 1.5 Gyr.
 S06_DISC_FRACTION = {0.1: {0.5: 0.30, 1.0: 0.17, 1.5: 0.11}, 0.01: {0.5: 0.81, 1.0: 0.67, 1.5: 0.54}}
+MIN_INITIAL_DISC_SHARE = 0.1  # cold disc gas / all gas in the first snapshot (Milky Way: 0.4)
 S06_FINAL = {"c": 0.01, "t": 1.5, "fmet_hot": 0.51, "hot_unbound": 0.99, "wind": 6.0, "sfr_mean": 2.0}
 
 
@@ -298,6 +302,7 @@ class RunMeasure:
     initial: SnapshotMeasure
     times: list[tuple[float, SnapshotMeasure]]  # (requested h^-1 Gyr, measure)
     notes: list[str] = field(default_factory=list)
+    has_initial_disc: bool = True  # the first snapshot holds a cold gas disc (the Milky-Way runs)
 
     @property
     def name(self) -> str:
@@ -344,8 +349,15 @@ def measure_times(run_dir, times_gyr=DEFAULT_TIMES_GYR, settings: Settings = Set
     if initial.m_hot_unbound is None:
         notes.append(f"{initial.result.snapshot.name}: unbound hot gas not measurable (no or unset Potential); "
                      "the wind's unbound mass is counted from 0")
+    # A collapse starts as a rotating sphere: its first snapshot has (almost) no cold
+    # disc, and "the fraction of the initial disc gas" has no meaning (it came out 58).
+    gas0 = initial.result.fractions.m_gas
+    has_disc = bool(gas0) and initial.m_disc > MIN_INITIAL_DISC_SHARE * gas0
+    if not has_disc:
+        notes.append(f"{initial.result.snapshot.name}: no initial cold disc (< {MIN_INITIAL_DISC_SHARE:.0%} of the gas): "
+                     "disc fraction and S06's Milky-Way numbers not given")
     return RunMeasure(run_dir=run_dir, label=initial.result.label, efficiency=efficiency, initial=initial,
-                      times=measured, notes=list(dict.fromkeys(notes)))
+                      times=measured, notes=list(dict.fromkeys(notes)), has_initial_disc=has_disc)
 
 
 # --- section-4 numbers ------------------------------------------------------------------------------
@@ -381,13 +393,14 @@ def section4(run: RunMeasure, t_req: float, m: SnapshotMeasure) -> dict:
         formed = [0.0 if x.fractions.m_star == 0 else x.fractions.m_star_initial for x in (r, r0)]
         sfr_mean = None if None in formed or not dt > 0 else (formed[0] - formed[1]) / dt * rate
         source = "InitialMass"
-    final = S06_FINAL if _quoted(run.efficiency, t_req, S06_FINAL["c"], S06_FINAL["t"]) else {}
+    mw = run.has_initial_disc  # S06's section-4 numbers are those of the Milky-Way runs
+    final = S06_FINAL if mw and _quoted(run.efficiency, t_req, S06_FINAL["c"], S06_FINAL["t"]) else {}
     return {
         "run": run.name, "label": run.label, "efficiency": run.efficiency, "t_request_gyr": t_req,
         "snapshot": r.snapshot.name, "t_code": r.t_code, "t_gyr": r.t_gyr, "t_gyr_phys": r.t_gyr / r.hubble,
         "initial_snapshot": r0.snapshot.name, "m_disc_initial_msun": run.initial.m_disc * mass_msun,
-        "m_disc_msun": m.m_disc * mass_msun, "disc_fraction": _ratio(m.m_disc, run.initial.m_disc),
-        "s06_disc_fraction": _s06_disc_fraction(run.efficiency, t_req),
+        "m_disc_msun": m.m_disc * mass_msun, "disc_fraction": _ratio(m.m_disc, run.initial.m_disc) if mw else None,
+        "s06_disc_fraction": _s06_disc_fraction(run.efficiency, t_req) if mw else None,
         "fmet_hot": fr.fmet_hot, "s06_fmet_hot": final.get("fmet_hot"),
         "m_hot_msun": None if fr.m_gas_hot is None else fr.m_gas_hot * mass_msun,
         "m_hot_unbound_msun": None if m.m_hot_unbound is None else m.m_hot_unbound * mass_msun,

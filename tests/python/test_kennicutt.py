@@ -234,14 +234,14 @@ def radial(points, speed):
     return pairs(p, speed * p / np.linalg.norm(p, axis=1)[:, None])
 
 
-def galaxy_fields(k):
+def galaxy_fields(k, all_hot=False):
     """Snapshot k (0: initial). Disc pairs j with j % 20 < k heated (hot), j % 20 >= 20 - k lifted to
     |z| = 5: the cold disc keeps 1 - 2k/20 of its gas. From k = 1 on, wind, inflow, fast and runaway
     pairs and six stars; the halo pair always."""
     pos, vel, radius = disc_particles()
     n = len(radius)
     j = np.arange(n) % N_PAIRS % 20
-    heated, lifted = j < k, j >= 20 - k
+    heated, lifted = (j < k) | all_hot, j >= 20 - k
     pos[lifted, 2] = 5.0 * np.sign(pos[lifted, 2])
     mass = np.full(n, M_GAS)
     sfr = np.where(heated, 0.0, k98_sfr_field(radius, mass))
@@ -430,3 +430,17 @@ def test_bad_folders_and_missing_fields_end_with_exit_2_naming_them(tmp_path, ca
     with pytest.raises(SystemExit):
         kennicutt.main([str(nosfr), "--annulus", "0"])
     assert "--annulus must be positive" in capsys.readouterr().err
+
+
+def test_a_run_without_an_initial_cold_disc_gets_no_disc_fraction_and_no_s06_numbers(tmp_path, capsys):
+    # a collapse starts as a sphere: no cold disc in snapshot_000 (here: all of it heated)
+    run = galaxy_run(tmp_path)
+    write_synthetic_snapshot(run / "snapshot_000.hdf5", time=0.0, code_units=True, n_star=0,
+                             fields=galaxy_fields(0, all_hot=True))
+    out = tmp_path / "k13"
+    assert kennicutt.main([str(run), "--out", str(out)]) == 0
+    rows = read_csv(out.with_name("k13_s06.csv"))
+    assert all(r["disc_fraction"] == "" and r["s06_disc_fraction"] == "" for r in rows)
+    assert all(r["s06_fmet_hot"] == "" and r["s06_wind_msun_yr"] == "" for r in rows)
+    assert float(rows[-1]["fmet_hot"]) > 0  # the other numbers are still measured
+    assert "no initial cold disc" in capsys.readouterr().out
