@@ -102,7 +102,7 @@ bool mirror(TypeParticles& t, std::size_t i) {
 // Subtracts the solid-body rotation Omega x x with I Omega = L, so that the
 // particles [b, e) have no net angular momentum. Odd in x: the pairs of
 // mirror() keep their zero momentum. (Omega is set by the far particles,
-// which dominate both L and I: ~1e-3 km/s at 10 h^-1 kpc for the default halo.)
+// which dominate both L and I: 0.04 km/s at 10 h^-1 kpc for the quarter-resolution halo.)
 void remove_spin(TypeParticles& t, std::size_t b, std::size_t e) {
   double L[3] = {0, 0, 0}, I[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   for (std::size_t k = b; k < e; ++k) {

@@ -87,9 +87,9 @@ from .analysis import (annulus_areas, cylindrical_radius, entropy_from_u, hot_co
                        unbound_mask)
 from .figure1 import DISC_HALF_THICKNESS_KPC, DISC_RADIUS_KPC, disc_coordinates, kpc_to_code
 from .snapshot import Snapshot, load
-from .table1 import (TIME_TOLERANCE_GYR, RunResult, _number, list_snapshots, measure_run, nearest_snapshot,
-                     read_used_values, snapshot_time_gyr)
-from .timeseries import add_run_arguments, potential_unset, write_csv
+from .table1 import (TIME_TOLERANCE_GYR, RunResult, _number, measure_run, nearest_snapshot,
+                     snapshot_time_gyr)
+from .timeseries import add_run_arguments, open_run, potential_unset, write_csv
 from .units import Units
 
 DEFAULT_TIMES_GYR = (0.5, 1.0, 1.5)
@@ -312,14 +312,7 @@ class RunMeasure:
 def measure_times(run_dir, times_gyr=DEFAULT_TIMES_GYR, settings: Settings = Settings(),
                   label: str | None = None) -> RunMeasure:
     """measure_snapshot of the run's first snapshot and of those nearest ``times_gyr``."""
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise FileNotFoundError(f"{run_dir}: not a directory")
-    used_path = run_dir / "parameters-usedvalues"
-    used = read_used_values(used_path) if used_path.is_file() else {}
-    snapshots = list_snapshots(run_dir, used.get("SnapshotFileBase", "snapshot"))
-    if not snapshots:
-        raise FileNotFoundError(f"{run_dir}: no snapshot_NNN.hdf5 or snapdir_NNN")
+    run_dir, used, snapshots = open_run(run_dir)
     params, done, notes = {}, {}, []
 
     def one(t_gyr):

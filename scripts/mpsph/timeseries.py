@@ -149,12 +149,9 @@ class RunSeries:
                              f"(needed for {purpose})")
 
 
-def read_series(run_dir, label: str | None = None) -> RunSeries:
-    """Measure every snapshot of ``run_dir`` (each read once), in output order.
-
-    HubbleParam and SnapshotFileBase come from parameters-usedvalues when the
-    run has one (HubbleParam otherwise from each snapshot's header).
-    """
+def open_run(run_dir) -> tuple[Path, dict, list]:
+    """The run folder, its parameters-usedvalues ({} without one) and its snapshots
+    in output order; FileNotFoundError naming the folder if it has none."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise FileNotFoundError(f"{run_dir}: not a directory")
@@ -163,6 +160,16 @@ def read_series(run_dir, label: str | None = None) -> RunSeries:
     snapshots = list_snapshots(run_dir, used.get("SnapshotFileBase", "snapshot"))
     if not snapshots:
         raise FileNotFoundError(f"{run_dir}: no snapshot_NNN.hdf5 or snapdir_NNN")
+    return run_dir, used, snapshots
+
+
+def read_series(run_dir, label: str | None = None) -> RunSeries:
+    """Measure every snapshot of ``run_dir`` (each read once), in output order.
+
+    HubbleParam and SnapshotFileBase come from parameters-usedvalues when the
+    run has one (HubbleParam otherwise from each snapshot's header).
+    """
+    run_dir, used, snapshots = open_run(run_dir)
     hubble = float(used["HubbleParam"]) if used.get("HubbleParam") else None
     notes = [] if used else ["no parameters-usedvalues: HubbleParam from the snapshots"]
     t_code, t_gyr, fractions, lacking, units, headers_h = [], [], [], [], None, set()
