@@ -10,6 +10,7 @@
 #include "mpsph/core/log.hpp"
 #include "mpsph/sim/hydro_calls.hpp"
 #include "mpsph/sim/simulation.hpp"
+#include "mpsph/sph/first_hsml.hpp"
 #include "mpsph/sph/sph.hpp"
 #include "mpsph/time/steps.hpp"
 
@@ -138,6 +139,10 @@ void Simulation::start_up() {
 
   build_tree();
   if (hydro_on_) {
+    ParticleStore& g = ws();
+    auto& h = g.get<double>(sph::field::hsml);
+    if (sph::fill_missing_smoothing_lengths(gas_tree_, std::span<double>(h).first(g.n_gas()), sph_.des_num_ngb) > 0)
+      gas_tree_.update_hmax(h);
     // Entropy from the ICs' internal energy needs the density first.
     compute_density();  // (skips the pressure update: no entropy yet)
     ParticleStore& s = ws();
