@@ -260,6 +260,38 @@ TEST(MilkyWayIC, SpheroidsHaveNoNetMomentumInsideAnyRadiusAndNoNetSpin) {
   }
 }
 
+// The bulge's moments in the spherical part of the model (halo + exponential
+// bulge, no disc) against the isotropic spherical Jeans integral
+// sigma_r^2 = (1/rho) int_r^inf rho G M(<r')/r'^2 dr' (GSL, independent of the grid).
+TEST(MilkyWayIC, JeansDispersionOfTheBulgeInHaloAndBulgeMatchesTheSphericalIntegral) {
+  MilkyWayOptions o = halo_only();
+  o.bulge_mass = 1.3e10;
+  const MassModel m(o, G);
+  const PotentialGrid g = make_potential_grid(m, 256, 10 * m.r200());
+  const GridField dR = g.field(g.dR, true);
+  const Spherical &b = m.bulge(), &h = m.halo();
+  const ComponentMoments mom = jeans_moments(g, dR, [&](double R, double z) { return b.density(std::hypot(R, z)); }, false);
+  struct P { const Spherical *b, *h; double G; } par{&b, &h, G};
+  gsl_integration_workspace* ws = gsl_integration_workspace_alloc(1000);
+  gsl_function F;
+  F.function = [](double r, void* v) {
+    const P& q = *static_cast<P*>(v);
+    return q.b->density(r) * q.G * (q.b->enclosed(r) + q.h->enclosed(r)) / (r * r);
+  };
+  F.params = &par;
+  for (double r : {0.05, 0.2, 0.5, 1.0, 2.0, 4.0}) {
+    double I = 0, err = 0;
+    gsl_integration_qagiu(&F, r, 0, 1e-10, 1000, ws, &I, &err);
+    const double s2 = I / b.density(r);
+    for (double c : {0.0, 0.5, 0.9}) {
+      const double R = r * std::sqrt(1 - c * c), z = r * c;
+      EXPECT_NEAR(mom.sigma2(R, z) / s2, 1.0, 3e-3) << "r = " << r << " cos = " << c;
+      EXPECT_NEAR(mom.sigma_phi2(R, z) / s2, 1.0, 1e-2) << "r = " << r << " cos = " << c;
+    }
+  }
+  gsl_integration_workspace_free(ws);
+}
+
 TEST(MilkyWayIC, HotHaloTemperatureInAHernquistHaloMatchesTheClosedForm) {
   // A hot halo of 1e-6 of the halo mass: its self-gravity changes T by ~1e-6.
   const MassModel m(halo_only(1e-6), G);
