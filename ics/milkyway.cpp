@@ -252,7 +252,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   // ---- dark halo (type 1) and bulge (type 3): spherical, non-rotating,
   // drawn in mirrored pairs (mirror()) so that their net motion vanishes
   auto sample_spheroid = [&](const auto& profile, std::size_t n, int type, double fraction, double mass) {
-    if (n == 0) return;
+    if (n == 0) return 0.0;
     const ComponentMoments mom =
         jeans_moments(grid, dR, [&](double R, double z) { return profile.density(std::hypot(R, z)); }, false);
     for (std::size_t i = 0; i < n; ++i) {
@@ -263,11 +263,13 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
       bounded(R, z, std::sqrt(std::max(0.0, mom.sigma2(R, z))), std::sqrt(std::max(0.0, mom.sigma_phi2(R, z))), 0.0, vR, vp, vz);
       add(ic.types[type], x, cartesian_velocity(p, vR, vp, vz), mass);
     }
+    return mom.clipped_mass_fraction;
   };
-  sample_spheroid(halo, d.n_halo, 1, f_halo, d.m_halo);
+  d.clipped_halo = sample_spheroid(halo, d.n_halo, 1, f_halo, d.m_halo);
   remove_spin(ic.types[1], 0, ic.types[1].size());
   // ---- old stellar disc (type 2)
   const ComponentMoments dmom = jeans_moments(grid, dR, [&](double R, double z) { return disc.density(R, z); }, true);
+  d.clipped_disc = dmom.clipped_mass_fraction;
   for (std::size_t i = 0; i < d.n_disc; ++i) {
     const double R = disc_radius(draw.u(), disc.Rd), z = disc.z0 * std::atanh(2.0 * draw.open_u() - 1.0);
     const double p = 2.0 * pi * draw.u();
@@ -277,7 +279,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
     add(ic.types[2], {R * std::cos(p), R * std::sin(p), z}, cartesian_velocity(p, vR, vp, vz), d.m_disc);
   }
   // ---- bulge (type 3)
-  sample_spheroid(bulge, d.n_bulge, 3, f_bulge, d.m_bulge);
+  d.clipped_bulge = sample_spheroid(bulge, d.n_bulge, 3, f_bulge, d.m_bulge);
   remove_spin(ic.types[3], 0, ic.types[3].size());
   centre(gas, 0, d.n_gas);
   centre(gas, d.n_gas, gas.size());
@@ -391,10 +393,11 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
                 "  gas disc T = %.4g K (u = %.4g); hot halo T = %.4g K at 0.01 R_d, %.4g K at r200\n"
                 "  Toomre Q of the stellar disc: min %.3f at R = %.3g h^-1 kpc; Q(2.5 R_d) = %.3f (model), %.3f (particles)\n"
                 "  2K/|W| in the model potential: halo %.4f, disc %.4f, bulge %.4f (%zu spheroid particles at the v_esc cap)\n"
+                "  mass where the Jeans <v_phi^2> < 0 was clipped to 0: halo %.4f, disc %.4f, bulge %.4f\n"
                 "  rotation curve V_c(R, z=0) [km/s]:\n     R   total   halo   disc    gas  bulge    hot\n",
                 rmax, f_halo, f_bulge, o.gas_temperature, u_disc, units.gas_temperature(d.hot_u_centre), d.hot_T_r200,
                 d.q_min, d.r_q_min, d.q_25, d.q_25_particles, d.virial_halo, d.virial_disc, d.virial_bulge,
-                d.n_widening_capped);
+                d.n_widening_capped, d.clipped_halo, d.clipped_disc, d.clipped_bulge);
   rep += buf;
   for (std::size_t k = 0; k < d.rc_radii.size(); ++k) {
     std::snprintf(buf, sizeof buf, "  %5.4g %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f\n", d.rc_radii[k], d.rc_total[k],
@@ -422,6 +425,9 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   a["VirialRatioDisc"] = {d.virial_disc};
   a["VirialRatioBulge"] = {d.virial_bulge};
   a["VelocityScale"] = {o.velocity_scale};
+  a["JeansClippedMassHalo"] = {d.clipped_halo};
+  a["JeansClippedMassDisc"] = {d.clipped_disc};
+  a["JeansClippedMassBulge"] = {d.clipped_bulge};
   a["ToomreQMinRadius"] = {d.r_q_min};
   a["ToomreQ_2p5Rd"] = {d.q_25};
   a["ToomreQ_2p5Rd_Particles"] = {d.q_25_particles};

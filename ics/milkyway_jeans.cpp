@@ -53,6 +53,7 @@ ComponentMoments jeans_moments(const PotentialGrid& g, const GridField& dphi_dR,
     for (std::size_t iz = nz - 1; iz-- > 0;) I[g.at(iR, iz)] = I[g.at(iR, iz + 1)] + seg[iz];
   }
   std::vector<double> s2(nR * nz, 0.0), vphi2(nR * nz, 0.0), mean(nR * nz, 0.0), sphi2(nR * nz, 0.0);
+  double mass_all = 0, mass_clipped = 0;
   for (std::size_t iz = 0; iz < nz; ++iz)
     for (std::size_t iR = 0; iR < nR; ++iR) {
       const std::size_t k = g.at(iR, iz);
@@ -67,7 +68,11 @@ ComponentMoments jeans_moments(const PotentialGrid& g, const GridField& dphi_dR,
         else if (I[b] > 0 && iR + 1 < nR) dlnI = std::log(I[b] / I[k]) / std::log(Rb / g.R[iR]);
       }
       const double vc2 = g.R[iR] * g.dR[k];
-      vphi2[k] = std::max(0.0, s2[k] * (1.0 + dlnI) + vc2);
+      const double raw = s2[k] * (1.0 + dlnI) + vc2;
+      const double w = rho[k] * g.R[iR] * std::cosh(g.u[iR]) * std::cosh(g.v[iz]);  // x 2 pi s^2 du dv
+      mass_all += w;
+      if (raw < 0) mass_clipped += w;
+      vphi2[k] = std::max(0.0, raw);
       if (epicyclic && iR > 0) {
         const double R = g.R[iR];
         const double o2 = omega2(dphi_dR, R);
@@ -78,7 +83,8 @@ ComponentMoments jeans_moments(const PotentialGrid& g, const GridField& dphi_dR,
         sphi2[k] = vphi2[k];
       }
     }
-  return {g.field(s2, false), g.field(mean, false), g.field(sphi2, false)};
+  return {g.field(s2, false), g.field(mean, false), g.field(sphi2, false),
+          mass_all > 0 ? mass_clipped / mass_all : 0.0};
 }
 
 HotHaloThermal::HotHaloThermal(const MassModel& m) {

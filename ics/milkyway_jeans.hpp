@@ -20,6 +20,10 @@ namespace mpsph::ics {
 //   otherwise (bulge, halo): mean_vphi = 0, sigma_phi^2 = vphi2.
 struct ComponentMoments {
   GridField sigma2, mean_vphi, sigma_phi2;
+  // Share of the component's mass (grid-cell weights 2 pi R dR dz) where the
+  // Jeans <v_phi^2> came out negative and was clipped to 0: there the
+  // sigma_R = sigma_z closure has no solution and the sample is out of equilibrium.
+  double clipped_mass_fraction = 0;
 };
 
 // `density(R, z)` may be any positive multiple of the component's density.

@@ -292,6 +292,27 @@ TEST(MilkyWayIC, JeansDispersionOfTheBulgeInHaloAndBulgeMatchesTheSphericalInteg
   gsl_integration_workspace_free(ws);
 }
 
+// Where the Jeans solution exists everywhere (a light disc: nothing clipped),
+// the sampled halo and bulge are virial in the model potential. With the
+// paper's 3.9e10 disc, 19 % of the bulge's mass has <v_phi^2> < 0 and its
+// 2K/|W| is 1.02-1.04 (docs/validation.md, Milky-Way equilibrium).
+TEST(MilkyWayIC, SpheroidsAreVirialWhereTheJeansSolutionExists) {
+  MilkyWayOptions o;
+  o.disc_mass = 1e9;
+  o.hot_halo_mass = 0;
+  o.n_bulge = 200000;
+  const MilkyWayDiagnostics d = make_milkyway(o).diagnostics;
+  EXPECT_LT(d.clipped_bulge, 1e-3);
+  EXPECT_EQ(d.clipped_halo, 0.0);
+  // seeds 1-3 gave bulge 0.9933 / 1.0011 / 0.9993, disc 0.9995 / 1.0008 / 1.0019,
+  // halo 0.9941 / 1.0134 / 1.0039 (30 000 particles, its far ones dominate K and W)
+  EXPECT_NEAR(d.virial_bulge, 1.0, 0.01);
+  EXPECT_NEAR(d.virial_disc, 1.0, 0.01);
+  EXPECT_NEAR(d.virial_halo, 1.0, 0.02);
+  const MilkyWayDiagnostics paper = defaults().diagnostics;
+  EXPECT_GT(paper.clipped_bulge, 0.0);  // reported, not hidden
+}
+
 TEST(MilkyWayIC, HotHaloTemperatureInAHernquistHaloMatchesTheClosedForm) {
   // A hot halo of 1e-6 of the halo mass: its self-gravity changes T by ~1e-6.
   const MassModel m(halo_only(1e-6), G);
