@@ -239,7 +239,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
     add(gas, {R * std::cos(p), R * std::sin(p), z}, cartesian_velocity(p, 0, std::sqrt(std::max(0.0, v2)), 0), d.m_gas);
     gas.u.push_back(u_disc);
   }
-  const HotHaloThermal hot_t(model);
+  const SphericalJeans hot_t(model, model.hot());
   for (std::size_t i = 0; i < d.n_hot; ++i) {
     const double r = hot.radius_of_fraction(draw.u());
     double R, z, p;
@@ -251,21 +251,25 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
 
   // ---- dark halo (type 1) and bulge (type 3): spherical, non-rotating,
   // drawn in mirrored pairs (mirror()) so that their net motion vanishes
-  auto sample_spheroid = [&](const auto& profile, std::size_t n, int type, double fraction, double mass) {
+  auto sample_spheroid = [&](const Spherical& profile, std::size_t n, int type, double fraction, double mass,
+                             bool spherical_jeans) {
     if (n == 0) return 0.0;
     const ComponentMoments mom =
         jeans_moments(grid, dR, [&](double R, double z) { return profile.density(std::hypot(R, z)); }, false);
+    const SphericalJeans sph(model, profile);
     for (std::size_t i = 0; i < n; ++i) {
       if (mirror(ic.types[type], i)) continue;
       const double r = profile.radius_of_fraction(draw.u() * fraction);
       double R, z, p, vR, vp, vz;
       const Vec3 x = random_point(r, draw, R, z, p);
-      bounded(R, z, std::sqrt(std::max(0.0, mom.sigma2(R, z))), std::sqrt(std::max(0.0, mom.sigma_phi2(R, z))), 0.0, vR, vp, vz);
+      const double s_R = std::sqrt(std::max(0.0, spherical_jeans ? sph.p_over_rho(r) : mom.sigma2(R, z)));
+      const double s_phi = spherical_jeans ? s_R : std::sqrt(std::max(0.0, mom.sigma_phi2(R, z)));
+      bounded(R, z, s_R, s_phi, 0.0, vR, vp, vz);
       add(ic.types[type], x, cartesian_velocity(p, vR, vp, vz), mass);
     }
-    return mom.clipped_mass_fraction;
+    return spherical_jeans ? 0.0 : mom.clipped_mass_fraction;
   };
-  d.clipped_halo = sample_spheroid(halo, d.n_halo, 1, f_halo, d.m_halo);
+  d.clipped_halo = sample_spheroid(halo, d.n_halo, 1, f_halo, d.m_halo, false);
   remove_spin(ic.types[1], 0, ic.types[1].size());
   // ---- old stellar disc (type 2)
   const ComponentMoments dmom = jeans_moments(grid, dR, [&](double R, double z) { return disc.density(R, z); }, true);
@@ -279,7 +283,8 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
     add(ic.types[2], {R * std::cos(p), R * std::sin(p), z}, cartesian_velocity(p, vR, vp, vz), d.m_disc);
   }
   // ---- bulge (type 3)
-  d.clipped_bulge = sample_spheroid(bulge, d.n_bulge, 3, f_bulge, d.m_bulge);
+  d.clipped_bulge =
+      sample_spheroid(bulge, d.n_bulge, 3, f_bulge, d.m_bulge, o.bulge_jeans == BulgeJeans::spherical);
   remove_spin(ic.types[3], 0, ic.types[3].size());
   centre(gas, 0, d.n_gas);
   centre(gas, d.n_gas, gas.size());

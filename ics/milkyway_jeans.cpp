@@ -87,19 +87,19 @@ ComponentMoments jeans_moments(const PotentialGrid& g, const GridField& dphi_dR,
           mass_all > 0 ? mass_clipped / mass_all : 0.0};
 }
 
-HotHaloThermal::HotHaloThermal(const MassModel& m) {
+SphericalJeans::SphericalJeans(const MassModel& m, const Spherical& component) {
   const std::size_t n = 400;
   const double rmin = 1e-4 * m.r200(), rmax = 100.0 * m.r200();
   std::vector<double> lnr(n), f(n), rho(n);
   for (std::size_t k = 0; k < n; ++k) {
     lnr[k] = std::log(rmin) + std::log(rmax / rmin) * double(k) / double(n - 1);
     const double r = std::exp(lnr[k]);
-    rho[k] = m.hot().density_continued(r);
+    rho[k] = component.density_continued(r);
     f[k] = rho[k] * m.G() * m.enclosed_total(r) / r;  // rho G M / r^2 x dr/dlnr
   }
   const std::vector<double> seg = segment_integrals(lnr, f);
-  // tail beyond rmax: rho ~ r^-n (n = 4 Hernquist, 3 NFW), M ~ const
-  const double tail_n = m.hot().kind == Spherical::hernquist ? 4.0 : 3.0;
+  // tail beyond rmax: rho ~ r^-n (n = 4 Hernquist, 3 NFW; exponential: none to speak of), M ~ const
+  const double tail_n = component.kind == Spherical::hernquist ? 4.0 : component.kind == Spherical::nfw_truncated ? 3.0 : 1e3;
   double P = f.back() / (tail_n + 1.0);
   lnq_.assign(n, 0.0);
   lnr_ = lnr;
@@ -110,7 +110,7 @@ HotHaloThermal::HotHaloThermal(const MassModel& m) {
   }
 }
 
-double HotHaloThermal::p_over_rho(double r) const {
+double SphericalJeans::p_over_rho(double r) const {
   const double x = std::clamp(std::log(r), lnr_.front(), lnr_.back());
   const std::size_t k = std::min<std::size_t>(
       lnr_.size() - 2, std::size_t(std::upper_bound(lnr_.begin(), lnr_.end(), x) - lnr_.begin()) - 1);

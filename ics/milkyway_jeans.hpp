@@ -38,14 +38,16 @@ double omega2(const GridField& dphi_dR, double R);
 // Toomre Q of the stellar disc: sigma_R kappa / (3.36 G Sigma_*).
 double toomre_q(double sigma_R, double kappa2, double sigma_star, double G);
 
-// P/rho (= k T / (mu m_p)) of the hot halo in hydrostatic equilibrium in the
-// spherically averaged total mass: P(r) = int_r^inf rho_g G M(<r')/r'^2 dr'
-// with rho_g continued beyond r200 (the gas inside r200 is held by the
-// pressure of the profile's continuation, so T does not drop to 0 at r200;
-// docs/ics.md). Tabulated on a log grid, interpolated (GSL).
-class HotHaloThermal {
+// Isotropic spherical Jeans / hydrostatic equilibrium of one spherical
+// component in the spherically averaged total mass:
+//   rho p_over_rho(r) = int_r^inf rho G M(<r')/r'^2 dr'
+// = P/rho (k T / mu m_p) for the hot halo, sigma_r^2 for stars. The
+// component's density is continued beyond its truncation in the integral (the
+// hot gas inside r200 is held by the pressure of the profile's continuation,
+// so T does not drop to 0 at r200; docs/ics.md). Tabulated on a log grid.
+class SphericalJeans {
  public:
-  explicit HotHaloThermal(const MassModel& m);
+  SphericalJeans(const MassModel& m, const Spherical& component);
   double p_over_rho(double r) const;
  private:
   std::vector<double> lnr_, lnq_;

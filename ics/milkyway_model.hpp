@@ -16,6 +16,10 @@ namespace mpsph::ics {
 
 enum class HaloProfile { hernquist, nfw };
 enum class BulgeProfile { exponential, hernquist };
+// How the bulge's velocity moments are found: the axisymmetric Jeans equations
+// with sigma_R = sigma_z (SDH05, like the halo), or the isotropic spherical
+// Jeans equation in the spherically averaged mass (no <v_phi^2> < 0 to clip).
+enum class BulgeJeans { axisymmetric, spherical };
 
 struct MilkyWayOptions {
   // Masses in h^-1 Msun (the paper's numbers; converted to 1e10 h^-1 Msun inside).
@@ -31,6 +35,7 @@ struct MilkyWayOptions {
   double gas_temperature = 1e4;     // K, gas disc
   HaloProfile halo = HaloProfile::hernquist;
   BulgeProfile bulge = BulgeProfile::exponential;
+  BulgeJeans bulge_jeans = BulgeJeans::axisymmetric;
   double halo_rmax = 10.0;          // halo and bulge particles are drawn inside halo_rmax x r200
   std::size_t n_halo = 30000, n_disc = 23400, n_gas = 19500, n_bulge = 8667, n_hot = 29500;
   double scale_particles = 1.0;     // multiplies every particle number

@@ -316,7 +316,7 @@ TEST(MilkyWayIC, SpheroidsAreVirialWhereTheJeansSolutionExists) {
 TEST(MilkyWayIC, HotHaloTemperatureInAHernquistHaloMatchesTheClosedForm) {
   // A hot halo of 1e-6 of the halo mass: its self-gravity changes T by ~1e-6.
   const MassModel m(halo_only(1e-6), G);
-  const HotHaloThermal t(m);
+  const SphericalJeans t(m, m.hot());
   const double a = m.halo().scale, unit = G * m.halo().mass / a;
   for (double r : {0.05, 0.5, 3.0, 10.0, 30.0, 80.0, 160.0}) {
     EXPECT_NEAR(t.p_over_rho(r) / (hernquist_sigma2(r / a) * unit), 1.0, 1e-3) << "r = " << r;  // measured <= 6e-5
