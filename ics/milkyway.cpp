@@ -204,8 +204,8 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   const double eps_v = 0.95;  // speeds capped at 0.95 v_esc (redrawn), as SDH05/MakeNewDisk do
   // Velocities are Gaussian with the Jeans moments, redrawn above eps_v v_esc.
   // For the non-rotating spheroids the redraw would remove the fast tail and
-  // with it several per cent of <v^2> (the halo's kinetic energy came out 5-7 %
-  // below virial, and it contracted: docs/ics.md §6), so their Gaussian is
+  // with it 3-7 % of <v^2> beyond a/3 (a lone Hernquist halo's 2K/|W| came out
+  // 0.946: docs/ics.md §6), so their Gaussian is
   // widened until the truncated one has the Jeans second moment
   // (spheroid_widening). The disc's streaming motion keeps it far from v_esc.
   std::size_t n_capped = 0;
