@@ -66,7 +66,7 @@ class DiscState:
 class Geometry:
     """Fixed by the first snapshot so that every snapshot is measured alike."""
 
-    r_in: float
+    rd: float  # R_d of the first snapshot
     r_out: float
     ring_edges: np.ndarray
 
@@ -98,7 +98,7 @@ def geometry(x, m) -> Geometry:
     inside = R < 4.0 * rd
     edges = np.quantile(R[inside], np.linspace(0.0, 1.0, 11))
     edges[0] = 0.0
-    return Geometry(r_in=rd, r_out=4.0 * rd, ring_edges=edges)
+    return Geometry(rd=rd, r_out=4.0 * rd, ring_edges=edges)
 
 
 def measure(snap, geo: Geometry) -> DiscState:
@@ -113,7 +113,7 @@ def measure(snap, geo: Geometry) -> DiscState:
     count, _ = np.histogram(R, bins=VC_EDGES)
     with np.errstate(invalid="ignore", divide="ignore"):
         vc = np.sqrt(np.maximum(sums / count, 0.0))
-    inner = R < 2.0 * geo.r_in
+    inner = R < 2.0 * geo.rd
     phi = np.arctan2(x[inner, 1], x[inner, 0])
     a2 = float(np.abs(np.sum(m[inner] * np.exp(2j * phi))) / np.sum(m[inner]))
     e = geo.ring_edges
