@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include <gsl/gsl_sf_gamma.h>
@@ -209,10 +210,10 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   // widened until the truncated one has the Jeans second moment
   // (spheroid_widening). The disc's streaming motion keeps it far from v_esc.
   std::size_t n_capped = 0;
-  auto bounded = [&](double R, double z, double s_R, double s_phi, double mean_phi, double& vR, double& vp,
-                     double& vz) {
+  auto bounded = [&](double R, double z, double s_R, double s_phi, double mean_phi, bool widen, double& vR,
+                     double& vp, double& vz) {
     const double vmax2 = -2.0 * eps_v * eps_v * phi(R, z);
-    if (mean_phi == 0.0) {
+    if (widen) {
       const double w = spheroid_widening((2.0 * s_R * s_R + s_phi * s_phi) / 3.0, vmax2);
       if (w >= kMaxWidening) ++n_capped;
       s_R *= w;
@@ -254,20 +255,22 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
   auto sample_spheroid = [&](const Spherical& profile, std::size_t n, int type, double fraction, double mass,
                              bool spherical_jeans) {
     if (n == 0) return 0.0;
-    const ComponentMoments mom =
-        jeans_moments(grid, dR, [&](double R, double z) { return profile.density(std::hypot(R, z)); }, false);
-    const SphericalJeans sph(model, profile);
+    // only the moments asked for are computed (the axisymmetric ones are a 2-D integral over the grid)
+    std::optional<ComponentMoments> mom;
+    std::optional<SphericalJeans> sph;
+    if (spherical_jeans) sph.emplace(model, profile);
+    else mom.emplace(jeans_moments(grid, dR, [&](double R, double z) { return profile.density(std::hypot(R, z)); }, false));
     for (std::size_t i = 0; i < n; ++i) {
       if (mirror(ic.types[type], i)) continue;
       const double r = profile.radius_of_fraction(draw.u() * fraction);
       double R, z, p, vR, vp, vz;
       const Vec3 x = random_point(r, draw, R, z, p);
-      const double s_R = std::sqrt(std::max(0.0, spherical_jeans ? sph.p_over_rho(r) : mom.sigma2(R, z)));
-      const double s_phi = spherical_jeans ? s_R : std::sqrt(std::max(0.0, mom.sigma_phi2(R, z)));
-      bounded(R, z, s_R, s_phi, 0.0, vR, vp, vz);
+      const double s_R = std::sqrt(std::max(0.0, sph ? sph->p_over_rho(r) : mom->sigma2(R, z)));
+      const double s_phi = sph ? s_R : std::sqrt(std::max(0.0, mom->sigma_phi2(R, z)));
+      bounded(R, z, s_R, s_phi, 0.0, true, vR, vp, vz);
       add(ic.types[type], x, cartesian_velocity(p, vR, vp, vz), mass);
     }
-    return spherical_jeans ? 0.0 : mom.clipped_mass_fraction;
+    return mom ? mom->clipped_mass_fraction : 0.0;
   };
   d.clipped_halo = sample_spheroid(halo, d.n_halo, 1, f_halo, d.m_halo, false);
   remove_spin(ic.types[1], 0, ic.types[1].size());
@@ -279,7 +282,7 @@ MilkyWayResult make_milkyway(const MilkyWayOptions& o, const Units& units) {
     const double p = 2.0 * pi * draw.u();
     double vR, vp, vz;
     bounded(R, z, std::sqrt(std::max(0.0, dmom.sigma2(R, z))), std::sqrt(std::max(0.0, dmom.sigma_phi2(R, z))),
-            std::max(0.0, dmom.mean_vphi(R, z)), vR, vp, vz);
+            std::max(0.0, dmom.mean_vphi(R, z)), false, vR, vp, vz);
     add(ic.types[2], {R * std::cos(p), R * std::sin(p), z}, cartesian_velocity(p, vR, vp, vz), d.m_disc);
   }
   // ---- bulge (type 3)

@@ -26,8 +26,8 @@ struct MilkyWayDiagnostics {
   double q_25 = 0;                  // model Q at 2.5 R_d
   double q_25_particles = 0;        // from the disc particles in 2.5 R_d +- 0.25 R_d
   std::size_t n_widening_capped = 0;  // spheroid particles whose sigma^2 > (0.95 v_esc)^2 / 5
-  double virial_halo = 0, virial_disc = 0, virial_bulge = 0;
-  double clipped_halo = 0, clipped_disc = 0, clipped_bulge = 0;  // mass share with <v_phi^2> clipped (jeans_moments)  // 2K / |sum m x . grad Phi| in the model potential
+  double virial_halo = 0, virial_disc = 0, virial_bulge = 0;    // 2K / |sum m x . grad Phi| in the model potential
+  double clipped_halo = 0, clipped_disc = 0, clipped_bulge = 0;  // mass share with <v_phi^2> clipped (jeans_moments)
   double gas_disc_u = 0, hot_u_centre = 0, hot_T_r200 = 0;  // (km/s)^2, K
   std::vector<double> rc_radii;     // rotation curve V_c(R, z = 0), km/s
   std::vector<double> rc_total, rc_halo, rc_disc, rc_gas, rc_bulge, rc_hot;

@@ -139,13 +139,12 @@ void Simulation::start_up() {
 
   build_tree();
   if (hydro_on_) {
-    ParticleStore& g = ws();
-    auto& h = g.get<double>(sph::field::hsml);
-    if (sph::fill_missing_smoothing_lengths(gas_tree_, std::span<double>(h).first(g.n_gas()), sph_.des_num_ngb) > 0)
+    ParticleStore& s = ws();
+    auto& h = s.get<double>(sph::field::hsml);
+    if (sph::fill_missing_smoothing_lengths(gas_tree_, std::span<double>(h).first(s.n_gas()), sph_.des_num_ngb) > 0)
       gas_tree_.update_hmax(h);
     // Entropy from the ICs' internal energy needs the density first.
     compute_density();  // (skips the pressure update: no entropy yet)
-    ParticleStore& s = ws();
     sph::entropy_from_internal_energy(s, sph_, ws_active_gas());
     share_active_gas();
     if (decoupling_.on) {

@@ -157,8 +157,8 @@ TEST(MilkyWayIC, ThickDiscMidplaneForceMatchesTheBesselIntegral) {
   gsl_function f;
   f.params = &q;
   f.function = [](double k, void* v) {
-    const Q& q = *static_cast<Q*>(v);
-    struct K { double k, z0; } kk{k, q.p->z0};
+    const Q& in = *static_cast<Q*>(v);
+    struct K { double k, z0; } kk{k, in.p->z0};
     gsl_function zf;
     zf.params = &kk;
     zf.function = [](double t, void* vv) {
@@ -166,8 +166,8 @@ TEST(MilkyWayIC, ThickDiscMidplaneForceMatchesTheBesselIntegral) {
       return t >= 1 ? 0.0 : std::exp(-c.k * c.z0 * std::atanh(t));
     };
     double Z, err;
-    gsl_integration_qag(&zf, 0, 1, 0, 1e-10, 1000, GSL_INTEG_GAUSS31, q.w2, &Z, &err);
-    return k * gsl_sf_bessel_J1(k * q.p->R) * std::pow(1 + k * k * q.p->Rd * q.p->Rd, -1.5) * Z;
+    gsl_integration_qag(&zf, 0, 1, 0, 1e-10, 1000, GSL_INTEG_GAUSS31, in.w2, &Z, &err);
+    return k * gsl_sf_bessel_J1(k * in.p->R) * std::pow(1 + k * k * in.p->Rd * in.p->Rd, -1.5) * Z;
   };
   const double sigma0 = d.mass / (2 * M_PI * d.Rd * d.Rd);
   for (double R : {1.0, 2.5, 5.0, 10.0, 20.0}) {
@@ -254,8 +254,9 @@ TEST(MilkyWayIC, SpheroidsHaveNoNetMomentumInsideAnyRadiusAndNoNetSpin) {
       // the component at rest at the origin shifts the pairs by its x / N (the
       // (-x, v) pairs of the first version gave ~5e-2 inside 10 h^-1 kpc)
       for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(p[k]) / scale, 1e-3) << "type " << type << " r < " << rmax;
-      if (rmax > 1e8)
+      if (rmax > 1e8) {
         for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(L[k]) / lscale, 1e-8) << "type " << type;
+      }
     }
   }
 }
