@@ -35,7 +35,11 @@ mpsph_require(FFTW3_FOUND "FFTW3" "libfftw3-dev")
 
 # -Wno-restrict: GCC 12 false positive in <string> at -O3 (GCC bug 105329).
 set(MPSPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-unknown-pragmas -Wno-restrict)
-set(MPSPH_OPT "")
+# -fopenmp-simd: `omp simd` reductions in the inner loops vectorise (GCC may not
+# reorder a floating-point sum otherwise); the order is fixed by the build.
+# -fno-math-errno: nothing reads errno after a math call, and without it
+# every sqrt carries a branch to the library that stops vectorisation.
+set(MPSPH_OPT -fopenmp-simd -fno-math-errno)
 if(MPSPH_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
   list(APPEND MPSPH_OPT -march=native)
 endif()

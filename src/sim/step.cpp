@@ -161,7 +161,15 @@ void Simulation::start_up() {
   }
   if (gravity_on_) {
     compute_gravity(gravity::Opening::Geometric);
-    if (grav_.opening == gravity::Opening::Relative) compute_gravity(gravity::Opening::Relative);
+    if (grav_.opening == gravity::Opening::Relative) {
+      // A walk's criterion takes the smallest |a_old| of its group, whichever
+      // rank holds each member: every replica needs the first pass's.
+      if (distributed_) {
+        const auto timer = timed(Area::communication);
+        replica_.share(world_, w_active_, w_active_, world_, comm_);
+      }
+      compute_gravity(gravity::Opening::Relative);
+    }
   }
   compute_hydro_forces();
   collect_forces();

@@ -5,7 +5,7 @@
 // particles vs a gas-only tree.
 //
 // usage: bench_gravity [--n 1e4,1e5,1e6] [--walk 100000] [--bucket 8]
-//                      [--alpha 0.005] [--quad 0|1] [--search 0|1]
+//                      [--alpha 0.005] [--quad 0|1] [--search 0|1] [--group 128]
 // --walk caps the number of target particles walked (random subset; rates
 // are per walked particle, so they do not depend on the subset).
 
@@ -74,8 +74,9 @@ int main(int argc, char** argv) {
     const int bucket = std::atoi(arg(argc, argv, "--bucket", "16").c_str());
     const double alpha = std::atof(arg(argc, argv, "--alpha", "0.005").c_str());
     const bool quad = arg(argc, argv, "--quad", "0") == "1";
+    const auto group = static_cast<std::uint32_t>(std::atoi(arg(argc, argv, "--group", "128").c_str()));
     const bool search = arg(argc, argv, "--search", "1") == "1";
-    std::printf("bucket %d, alpha %.4g, %s\n", bucket, alpha, quad ? "quadrupole" : "monopole");
+    std::printf("bucket %d, alpha %.4g, %s, walks shared by groups of <= %u\n", bucket, alpha, quad ? "quadrupole" : "monopole", group);
     for (double nd : ns) {
       const auto n = static_cast<std::size_t>(nd);
       const auto pos = mpsph::testing::hernquist_positions(n, 1.0, 100.0, 99);
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
       std::vector<Vec3> acc(n);
       std::vector<std::uint32_t> cost(n);
       gravity::GravityParams p;
+      p.group_size = group;
       p.opening = gravity::Opening::Geometric;
       t0 = bench::cpu_now();
       gravity::tree_gravity(t, pos, hsoft, act, {}, p, {acc, {}, cost});

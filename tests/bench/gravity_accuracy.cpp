@@ -5,7 +5,7 @@
 //   interactions_per_particle,walk_seconds
 // walk_seconds is the walk over the `--sample` targets only.
 //
-// usage: gravity_accuracy [--n 100000] [--sample 2000] [--eps 0.01] [--bucket 8]
+// usage: gravity_accuracy [--n 100000] [--sample 2000] [--eps 0.01] [--bucket 8] [--group 128]
 //                         [--alpha 0.02,0.01,...] [--theta 1,0.8,...] [--csv file]
 
 #include <algorithm>
@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     const auto ns = std::min(n, static_cast<std::size_t>(std::atof(arg(argc, argv, "--sample", "2000").c_str())));
     const double eps = std::atof(arg(argc, argv, "--eps", "0.01").c_str());
     const int bucket = std::atoi(arg(argc, argv, "--bucket", "16").c_str());
+    const auto group = static_cast<std::uint32_t>(std::atoi(arg(argc, argv, "--group", "128").c_str()));
     const auto alphas = list_arg(argc, argv, "--alpha", "0.04,0.02,0.01,0.005,0.0025,0.001,0.0005");
     const auto thetas = list_arg(argc, argv, "--theta", "1.0,0.8,0.7,0.6,0.5,0.4,0.3");
     const std::string csv = arg(argc, argv, "--csv", "gravity_accuracy.csv");
@@ -59,14 +60,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tree build: %.3f s monopole, %.3f s with quadrupoles, %zu nodes\n", tb_mono,
                  bench::seconds_since(t0), mono.nodes().size());
 
-    // a_old as in GADGET's start-up: the geometric (theta = 0.5) force.
+    // a_old as in GADGET's start-up: the geometric (theta = 0.5) force, for
+    // every particle (a target's walk uses the smallest a_old of its group).
     std::vector<double> aold(n, 0.0);
     {
+      std::vector<std::size_t> all(n);
+      std::iota(all.begin(), all.end(), 0);
       gravity::GravityParams p;
+      p.group_size = group;
       p.opening = gravity::Opening::Geometric;
       p.theta = 0.5;
-      gravity::tree_gravity(mono, pos, hsoft, sample, {}, p, {acc, {}, {}});
-      for (std::size_t i : sample) aold[i] = bench::norm(acc[i]);
+      gravity::tree_gravity(mono, pos, hsoft, all, {}, p, {acc, {}, {}});
+      for (std::size_t i = 0; i < n; ++i) aold[i] = bench::norm(acc[i]);
     }
 
     std::ofstream out(csv);
@@ -77,6 +82,7 @@ int main(int argc, char** argv) {
     std::vector<std::uint32_t> cost(n);
     auto run = [&](gravity::Opening op, double param, bool use_quad) {
       gravity::GravityParams p;
+      p.group_size = group;
       p.opening = op;
       (op == gravity::Opening::Geometric ? p.theta : p.alpha) = param;
       p.quadrupole = use_quad;

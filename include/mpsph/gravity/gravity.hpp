@@ -31,6 +31,10 @@ struct GravityParams {
   // Use the tree's quadrupole moments for accepted nodes (tree must have been
   // built with TreeOptions::quadrupole).
   bool quadrupole = false;
+  // Targets share one walk per tree node of at most this many particles (a
+  // leaf if larger): docs/gravity.md "Grouped walks". 1 walks every leaf
+  // separately.
+  std::uint32_t group_size = 128;
 };
 
 struct GravityOutput {
@@ -39,11 +43,15 @@ struct GravityOutput {
   std::span<std::uint32_t> interactions;    // optional: nodes + particles used (walk cost)
 };
 
-// Tree walk for every active particle. `a_old` (size N) is |a_grav| from the
-// previous force computation, needed for Opening::Relative; a particle with
-// a_old <= 0 falls back to the geometric criterion. In every case a node
-// whose box enlarged by 20% contains the target is opened, and a node that
-// the target's pair softening reaches and that holds mixed softenings is
+// Tree walk for every active particle. The active particles of one group
+// node (GravityParams::group_size) share one walk, whose criterion is applied
+// to the bounding box of all the node's particles, active or not, with the
+// smallest a_old among them; so a particle's force does not depend on which
+// others are active. `a_old` (size N) is |a_grav| from the previous force
+// computation, needed for Opening::Relative; entries <= 0 are ignored, and a
+// group without any falls back to the geometric criterion. In every case a
+// node whose box enlarged by 20% meets the group's box is opened, and a node
+// that a member's pair softening may reach and that holds mixed softenings is
 // opened. Throws mpsph::Error on invalid parameters or inputs.
 void tree_gravity(const tree::Tree& tree, std::span<const Vec3> pos, std::span<const double> hsoft,
                   std::span<const std::size_t> active, std::span<const double> a_old, const GravityParams& par,

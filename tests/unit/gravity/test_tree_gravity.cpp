@@ -217,6 +217,89 @@ TEST(TreeGravity, MixedSofteningsMatchDirectSumClosely) {
   EXPECT_LT(e[n / 2], 2e-3);
 }
 
+// Grouped walks (docs/gravity.md): the criterion is applied to the group
+// node's box, so every group size must keep the accuracy target whether all
+// particles or a sparse few are active.
+TEST(TreeGravity, EveryGroupSizeMeetsOnePercentAt99thAllActiveAndSparse) {
+  Halo h = make_halo(20000, false, 2000);
+  const std::size_t n = h.pos.size();
+  std::vector<Vec3> acc(n);
+  GravityParams p;
+  p.opening = Opening::Geometric;
+  tree_gravity(h.tree, h.pos, h.hsoft, h.all, {}, p, {acc, {}, {}});
+  std::vector<double> aold(n);
+  for (std::size_t i = 0; i < n; ++i) aold[i] = norm(acc[i]);
+  p.opening = Opening::Relative;
+  p.alpha = 0.005;
+  for (std::uint32_t g : {1u, 16u, 128u, 2000u}) {
+    p.group_size = g;
+    for (const auto* targets : {&h.all, &h.sample}) {
+      std::vector<Vec3> a(n);
+      tree_gravity(h.tree, h.pos, h.hsoft, *targets, aold, p, {a, {}, {}});
+      const auto e = errors(h, a);
+      EXPECT_LT(quantile(e, 0.99), 0.01) << "group " << g << (targets == &h.all ? ", all active" : ", sparse");
+      EXPECT_LT(quantile(e, 0.5), 0.003) << "group " << g;
+    }
+  }
+}
+
+// What a particle feels is fixed by its group node, not by which other
+// particles are active: bit-identical forces with every particle active and
+// with a random tenth (the property that keeps 1- and 2-rank runs identical).
+TEST(TreeGravity, ForceDoesNotDependOnWhichOthersAreActive) {
+  const Halo h = make_halo(20000, false, 2000);
+  const std::size_t n = h.pos.size();
+  std::vector<double> aold(n);
+  for (std::size_t i = 0; i < n; ++i) aold[i] = 1.0 / (1.0 + norm(h.pos[i]));
+  for (bool quad : {false, true}) {
+    tree::Tree t;
+    t.build({h.pos, h.mass, h.hsoft, 0, {}}, {16, 0.0, quad});
+    GravityParams p;
+    p.quadrupole = quad;
+    std::vector<Vec3> all(n), some(n);
+    std::vector<double> pot_all(n), pot_some(n);
+    tree_gravity(t, h.pos, h.hsoft, h.all, aold, p, {all, pot_all, {}});
+    std::vector<std::size_t> tenth(h.all.begin(), h.all.end());
+    std::mt19937_64 rng(3);
+    std::shuffle(tenth.begin(), tenth.end(), rng);
+    tenth.resize(n / 10);
+    tree_gravity(t, h.pos, h.hsoft, tenth, aold, p, {some, pot_some, {}});
+    std::size_t differ = 0;
+    for (std::size_t i : tenth) differ += all[i] != some[i] || pot_all[i] != pot_some[i];
+    EXPECT_EQ(differ, 0u) << (quad ? "quadrupole" : "monopole");
+  }
+}
+
+// A particle without a previous force (a_old = 0) takes its group's
+// criterion; a group without any a_old uses the geometric one.
+TEST(TreeGravity, MissingOldAccelerationsUseTheGroupsOrTheGeometricCriterion) {
+  const Halo h = make_halo(20000, false, 2000);
+  const std::size_t n = h.pos.size();
+  std::vector<Vec3> acc(n);
+  GravityParams p;
+  p.opening = Opening::Geometric;
+  tree_gravity(h.tree, h.pos, h.hsoft, h.all, {}, p, {acc, {}, {}});
+  std::vector<double> aold(n);
+  for (std::size_t i = 0; i < n; ++i) aold[i] = norm(acc[i]);
+  std::vector<double> holes = aold;
+  for (std::size_t k = 0; k < h.sample.size(); k += 2) holes[h.sample[k]] = 0.0;
+  p.opening = Opening::Relative;
+  std::vector<Vec3> a(n), b(n), c(n);
+  std::vector<std::uint32_t> cost_a(n), cost_c(n);
+  tree_gravity(h.tree, h.pos, h.hsoft, h.sample, aold, p, {a, {}, cost_a});
+  tree_gravity(h.tree, h.pos, h.hsoft, h.sample, holes, p, {b, {}, {}});
+  EXPECT_LT(quantile(errors(h, b), 0.99), 0.01);
+  std::vector<double> none(n, 0.0);
+  tree_gravity(h.tree, h.pos, h.hsoft, h.sample, none, p, {c, {}, cost_c});
+  std::vector<Vec3> geo(n);
+  p.opening = Opening::Geometric;
+  tree_gravity(h.tree, h.pos, h.hsoft, h.sample, {}, p, {geo, {}, {}});
+  for (std::size_t i : h.sample) EXPECT_EQ(c[i], geo[i]);
+  double ca = 0, cc = 0;
+  for (std::size_t i : h.sample) ca += cost_a[i], cc += cost_c[i];
+  EXPECT_GT(cc, 1.5 * ca) << "the geometric fallback opens more than the relative criterion";
+}
+
 TEST(TreeGravity, BadInputIsAnError) {
   std::vector<Vec3> pos{{0, 0, 0}, {1, 0, 0}};
   std::vector<double> m{1, 1}, hs{0.1, 0.1};
