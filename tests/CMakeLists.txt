@@ -18,14 +18,16 @@ foreach(b bench_gravity gravity_accuracy bench_sph)
   endif()
 endforeach()
 
-# Environment every test sees: where the data tables and binaries are, and
-# permission for Open MPI to run as root inside containers.
+# Environment every test sees: where the data tables and binaries are,
+# permission for Open MPI to run as root inside containers, and one thread
+# per process, since ctest runs tests side by side (the thread tests set
+# their own counts).
 set(MPSPH_TEST_ENV
   "MPSPH_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
   "MPSPH_BINARY_DIR=${CMAKE_BINARY_DIR}"
   "MPSPH_DATA_DIR=${CMAKE_SOURCE_DIR}/data"
   "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-  "OMPI_MCA_rmaps_base_oversubscribe=1")
+  "OMPI_MCA_rmaps_base_oversubscribe=1" "OMP_NUM_THREADS=1")
 
 # gtest_discover_tests splits a plain list: escape the separators.
 string(REPLACE ";" "\\;" MPSPH_TEST_ENV_ESCAPED "${MPSPH_TEST_ENV}")

@@ -6,6 +6,7 @@
 
 #include "interaction_list.hpp"
 #include "mpsph/core/error.hpp"
+#include "mpsph/core/threads.hpp"
 #include "mpsph/gravity/gravity.hpp"
 
 namespace mpsph::gravity {
@@ -50,6 +51,15 @@ std::uint32_t group_of(const std::vector<tree::Node>& nodes, std::uint32_t rk, s
 // are active (or, with several ranks, on which rank holds them). Every member
 // then sums the same lists in vectorised loops.
 class GroupWalk {
+  struct Scratch {
+    detail::MonopoleList mono;
+    detail::QuadrupoleList quad;
+  };
+  static Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+  }
+
  public:
   GroupWalk(const tree::Tree& tree, std::span<const Vec3> pos, std::span<const double> hsoft,
             std::span<const double> a_old, const GravityParams& par, const GravityOutput& out)
@@ -160,8 +170,9 @@ class GroupWalk {
   std::span<const double> a_old_;
   const GravityParams& par_;
   const GravityOutput& out_;
-  detail::MonopoleList mono_;
-  detail::QuadrupoleList quad_;
+  // (per thread, kept from call to call: a walk allocates nothing once warm)
+  detail::MonopoleList& mono_ = scratch().mono;
+  detail::QuadrupoleList& quad_ = scratch().quad;
   std::size_t own_offset_ = 0;
 };
 
@@ -194,16 +205,25 @@ void tree_gravity(const tree::Tree& tree, std::span<const Vec3> pos, std::span<c
   for (const std::size_t i : active) walk_order.push_back(rank[i]);
   std::sort(walk_order.begin(), walk_order.end());
 
-  GroupWalk walk(tree, pos, hsoft, a_old, par, out);
-  std::size_t g = 0;
-  while (g < walk_order.size()) {
-    const std::uint32_t group = group_of(nodes, walk_order[g], par.group_size);
-    const std::uint32_t end = nodes[group].first + nodes[group].count;
+  struct Group {
+    std::uint32_t node;
+    std::size_t begin, end;  // members: walk_order[begin, end)
+  };
+  std::vector<Group> groups;
+  for (std::size_t g = 0; g < walk_order.size();) {
+    const std::uint32_t node = group_of(nodes, walk_order[g], par.group_size);
+    const std::uint32_t end = nodes[node].first + nodes[node].count;
     std::size_t e = g + 1;
     while (e < walk_order.size() && walk_order[e] < end) ++e;
-    walk.run(group, std::span<const std::uint32_t>(walk_order).subspan(g, e - g));
+    groups.push_back({node, g, e});
     g = e;
   }
+  parallel_for(
+      groups.size(), [&] { return GroupWalk(tree, pos, hsoft, a_old, par, out); },
+      [&](GroupWalk& walk, std::size_t k) {
+        const Group& gr = groups[k];
+        walk.run(gr.node, std::span<const std::uint32_t>(walk_order).subspan(gr.begin, gr.end - gr.begin));
+      });
 }
 
 }  // namespace mpsph::gravity

@@ -10,6 +10,7 @@
 #include "mpsph/core/constants.hpp"
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/log.hpp"
+#include "mpsph/core/threads.hpp"
 #include "mpsph/gravity/softening.hpp"
 #include "mpsph/io/snapshot.hpp"
 #include "mpsph/sim/hydro_calls.hpp"
@@ -301,7 +302,8 @@ std::string Simulation::summary() const {
   for (const auto& m : modules_) o << m->name() << " ";
   o << (box_size_ > 0 ? "periodic box " + std::to_string(box_size_) : "isolated")
     << "; time " << sync_times_.front() << " -> " << sync_times_.back() << " with " << sync_times_.size() - 1
-    << " output segments; G = " << units_.G();
+    << " output segments; G = " << units_.G() << "; " << comm_.size() << (comm_.size() == 1 ? " rank" : " ranks")
+    << " x threads " << thread_count() << " (OMP_NUM_THREADS)";
   return o.str();
 }
 

@@ -20,13 +20,13 @@ target_link_libraries(mpi_tool PRIVATE mpsph_ics mpsph_io mpsph_domain mpsph_cor
 target_compile_options(mpi_tool PRIVATE ${MPSPH_WARNINGS})
 if(MPSPH_MPIRUN AND MPSPH_MPI_TESTS)
   foreach(c sedov_ranks_agree plummer_ranks_agree collapse_ranks_agree multiphase_cooling_ranks_agree
-            starform_enrichment_ranks_agree feedback_ranks_agree same_ranks_bit_identical
+            starform_enrichment_ranks_agree feedback_ranks_agree threads_agree same_ranks_bit_identical
             snapshot_across_rank_counts empty_rank border_crossing all_start_on_one_rank error_on_rank_2)
     add_test(NAME mpi.${c}
              COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/mpi_test.sh ${c} $<TARGET_FILE:mpsph> $<TARGET_FILE:mpsph-ic>
                      $<TARGET_FILE:mpi_tool> ${CMAKE_CURRENT_BINARY_DIR}/mpi/${c})
     set_tests_properties(mpi.${c} PROPERTIES LABELS quick TIMEOUT 120
-                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1")
   endforeach()
 endif()
 
@@ -37,5 +37,5 @@ target_compile_options(domain_mpi_test PRIVATE ${MPSPH_WARNINGS})
 if(MPSPH_MPIRUN AND MPSPH_MPI_TESTS)
   add_test(NAME mpi.domain_unit_4_ranks COMMAND ${MPSPH_MPIRUN} --oversubscribe -np 4 $<TARGET_FILE:domain_mpi_test>)
   set_tests_properties(mpi.domain_unit_4_ranks PROPERTIES LABELS quick TIMEOUT 60
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
 endif()

@@ -107,6 +107,25 @@ case $case_name in
     awk 'NR > 1 && !/^#/ { p = $16 } END { if (!(p > 0)) { print "no promotions: the scene does not test them"; exit 1 } }' out1/feedback.txt
     ;;
 
+  # threads within a rank (issue 19): the whole physics on 1 rank x 1, 2 and 4
+  # threads and 2 ranks x 1 and 2 threads, bit-identical at the same rank count
+  threads_agree)
+    make_ic feedback ic.hdf5
+    mapfile -t extra < <(lines_of feedback)
+    for c in 1x1 1x2 1x4 2x1 2x2; do
+      param "p$c" ic.hdf5 "out$c" "${extra[@]}"
+      OMP_NUM_THREADS=${c#*x} run "${c%x*}" "p$c"
+    done
+    for c in 1x2 1x4; do
+      "$tool" compare out1x1/snapshot_001.hdf5 "out$c/snapshot_001.hdf5" 0
+      cmp out1x1/energy.txt "out$c/energy.txt"
+      cmp out1x1/feedback.txt "out$c/feedback.txt"
+    done
+    "$tool" compare out2x1/snapshot_001.hdf5 out2x2/snapshot_001.hdf5 0
+    cmp out2x1/energy.txt out2x2/energy.txt
+    grep -q "threads 4" p1x4.log || { echo "the 4-thread run does not say it ran 4 threads"; exit 1; }
+    ;;
+
   same_ranks_bit_identical)
     make_ic collapse ic.hdf5
     mapfile -t extra < <(lines_of collapse)

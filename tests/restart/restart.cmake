@@ -16,5 +16,5 @@ foreach(c ${restart_cases})
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/restart_test.sh ${name} ${np} $<TARGET_FILE:mpsph>
                    $<TARGET_FILE:mpsph-ic> $<TARGET_FILE:mpi_tool> ${CMAKE_CURRENT_BINARY_DIR}/restart/${name}_${np})
   set_tests_properties(restart.${name}_${np}rank PROPERTIES LABELS quick TIMEOUT 300
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1")
 endforeach()

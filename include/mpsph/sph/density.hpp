@@ -26,6 +26,7 @@
 // known after the density.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -159,18 +160,22 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
   const double dev = std::max(p.max_num_ngb_deviation, 1e-9 * n0);
   const double n_lo = n0 - dev, n_hi = n0 + dev;
   const double vol_fac = 4.0 * std::numbers::pi / 3.0;
-  double guess = 0.0;
-
-  for (const std::size_t i : active)
+  double guess = 0.0;  // for targets without an h yet (the first step)
+  for (const std::size_t i : active) {
     if (i >= g.n) throw Error("SPH density: active index " + std::to_string(i) + " is not a gas particle");
+    if (guess == 0.0 && !(g.hsml[i] > 0.0 && std::isfinite(g.hsml[i])))
+      guess = detail::bounding_box_guess(g, m_bar, n0);
+  }
+  // Targets run on several threads: each writes its own fields; the counts
+  // are atomic and the fallback list is sorted, so nothing depends on the
+  // thread count.
+  std::atomic<std::size_t> n_at_floor{0}, n_bracket_collapsed{0}, total_passes{0}, n_bisected{0};
+  std::atomic<int> max_passes{0};
   std::vector<std::size_t> fallback;  // (decoupled runs) particles with almost no coupled neighbour
-  visit_gas_targets(finder, g, active, false, [&](const auto& near, const std::size_t k) {
+  visit_gas_targets(finder, g, active, false, /*threads=*/true, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
     double h = g.hsml[i];
-    if (!(h > 0.0) || !std::isfinite(h)) {
-      if (guess == 0.0) guess = detail::bounding_box_guess(g, m_bar, n0);
-      h = guess;
-    }
+    if (!(h > 0.0) || !std::isfinite(h)) h = guess;
     h = std::max(h, p.min_hsml);
     const double h_start = h;
     const double m_ref = std::max(m_bar, g.mass[i]);
@@ -184,14 +189,14 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
       const double n_eff = vol_fac * h * h * h * s.rho / m_ref;
       if (n_eff >= n_lo && n_eff <= n_hi) break;
       if (p.min_hsml > 0.0 && h <= p.min_hsml && n_eff > n_hi) {
-        ++rep.n_at_floor;
+        ++n_at_floor;
         break;
       }
       if (n_eff < n_lo) left = std::max(left, h);
       else right = right > 0.0 ? std::min(right, h) : h;
       const bool bracketed = left > 0.0 && right > 0.0;
       if (bracketed && right - left < 1e-3 * left) {
-        ++rep.n_bracket_collapsed;
+        ++n_bracket_collapsed;
         break;
       }
       if (pass >= p.max_passes)
@@ -209,6 +214,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
       h_new = std::max(h_new, p.min_hsml);
       if constexpr (Excl::enabled) {
         if (h_new > kDecoupledGrowthLimit * h_start && double(s.n_ngb) < 0.25 * n0) {
+#pragma omp critical(mpsph_density_fallback)
           fallback.push_back(i);  // done again below, counting everyone
           return;
         }
@@ -221,9 +227,10 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
       h = h_new;
     }
     if (s.n_ngb == 0) detail::density_failure(g, i, "found no neighbours", h, s, pass);
-    rep.total_passes += static_cast<std::size_t>(pass);
-    rep.max_passes = std::max(rep.max_passes, pass);
-    if (bisected) ++rep.n_bisected;
+    total_passes += static_cast<std::size_t>(pass);
+    for (int m = max_passes.load(); pass > m && !max_passes.compare_exchange_weak(m, pass);) {
+    }
+    if (bisected) ++n_bisected;
 
     g.hsml[i] = h;
     g.rho[i] = s.rho;
@@ -231,6 +238,12 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
     g.div_v[i] = -s.div / s.rho;
     g.curl_v[i] = std::sqrt(s.curl[0] * s.curl[0] + s.curl[1] * s.curl[1] + s.curl[2] * s.curl[2]) / s.rho;
   });
+  rep.n_at_floor = n_at_floor;
+  rep.n_bracket_collapsed = n_bracket_collapsed;
+  rep.total_passes = total_passes;
+  rep.max_passes = max_passes;
+  rep.n_bisected = n_bisected;
+  std::sort(fallback.begin(), fallback.end());
   if constexpr (Excl::enabled) {
     if (!fallback.empty()) {
       // (a second call, so that the decoupled loop's code is that of the standard one)

@@ -16,9 +16,11 @@
 // MaxSignalVelocity.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/particles.hpp"
@@ -60,7 +62,11 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
 
   for (const std::size_t i : active)
     if (i >= g.n) throw Error("SPH forces: active index " + std::to_string(i) + " is not a gas particle");
-  visit_gas_targets(finder, g, active, true, [&](const auto& near, const std::size_t k) {
+  // Targets run on several threads: counts are atomic, and the unbalanced
+  // energy is kept per target and summed in target order.
+  std::atomic<std::size_t> n_pairs{0}, n_limited{0};
+  std::vector<double> unbalanced(Excl::enabled && !dt_gas.empty() ? active.size() : 0);
+  visit_gas_targets(finder, g, active, true, /*threads=*/true, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
     const double hi = g.hsml[i], rhoi = g.rho[i], ci = g.sound[i], mi = g.mass[i];
     const double termi = detail::pressure_term(g.grad_h[i], g.pressure[i], rhoi);
@@ -129,10 +135,13 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
     // Courant step never exceeds H / c_i. With any pair, c_i + c_j > c_i, so
     // this bound never binds there (standard SPH is unchanged).
     g.vsig_max[i] = std::max(vsig_max, ci);
-    rep.n_pairs += pairs;
-    rep.n_limited += limited;
-    if (!dt_gas.empty()) rep.unbalanced_energy += mi * termi * unbalanced_sum * dt_gas[i];
+    n_pairs += pairs;
+    n_limited += limited;
+    if (!unbalanced.empty()) unbalanced[k] = mi * termi * unbalanced_sum * dt_gas[i];
   });
+  rep.n_pairs = n_pairs;
+  rep.n_limited = n_limited;
+  for (const double e : unbalanced) rep.unbalanced_energy += e;
   return rep;
 }
 

@@ -45,18 +45,20 @@ concept PairExclusion = requires(const E& e, std::size_t i, std::size_t j) {
 // can serve nearby targets together provides its own visit_targets, found by
 // argument-dependent lookup (tree::visit_targets); this default runs the
 // targets one by one. `pairs`: the body asks pair queries, not gather spheres.
+// `threads`: the body writes only what belongs to target k, so the finder may
+// spread the targets over threads (this default does not).
 template <class Finder, class Body>
 void visit_targets(const Finder& finder, std::span<const Vec3>, std::span<const double>,
-                   std::span<const std::size_t> targets, bool /*pairs*/, Body&& body) {
+                   std::span<const std::size_t> targets, bool /*pairs*/, bool /*threads*/, Body&& body) {
   for (std::size_t k = 0; k < targets.size(); ++k) body(finder, k);
 }
 
 // visit_targets over the gas of g (positions and support radii).
 template <class Finder, class Body>
 void visit_gas_targets(const Finder& finder, const GasState& g, std::span<const std::size_t> targets, bool pairs,
-                       Body&& body) {
+                       bool threads, Body&& body) {
   visit_targets(finder, std::span<const Vec3>(g.pos, g.n), std::span<const double>(g.hsml, g.n), targets, pairs,
-                body);
+                threads, body);
 }
 
 struct NoExclusion {

@@ -3,6 +3,7 @@
 // neighbour scan for the Saitoh & Makino (2009) limiter (physics.md §3.5).
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -64,43 +65,49 @@ LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::s
   }
   LimiterResult res;
   res.min_neighbour_dt.assign(active.size(), std::numeric_limits<double>::infinity());
-  std::vector<double> dt_max_inactive(active.size(), 0.0);
   std::vector<double> woken(g.n, 0.0);  // 0: not woken; else the step to take
 
-  visit_gas_targets(finder, g, active, true, [&](const auto& near, const std::size_t k) {
+  // The first sweep runs on several threads (each target writes its own
+  // entries); the wake-ups, which write to neighbours, follow in target order.
+  std::atomic<std::size_t> n_limited{0};
+  std::vector<std::uint8_t> may_wake(active.size(), 0);
+  const auto in_pair = [&](std::size_t i, std::size_t j, double r2) {
+    const double hmax = std::max(g.hsml[i], g.hsml[j]);
+    if (!(j < g.n && j != i && r2 < hmax * hmax)) return false;
+    if constexpr (Excl::enabled) return !excluded(i, j) && !excluded(j, i);
+    return true;
+  };
+  visit_gas_targets(finder, g, active, true, /*threads=*/true, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
-    const double hi = g.hsml[i];
     double dt_min = std::numeric_limits<double>::infinity();
-    auto in_pair = [&](std::size_t j, double r2) {
-      const double hmax = std::max(hi, g.hsml[j]);
-      if (!(j < g.n && j != i && r2 < hmax * hmax)) return false;
-      if constexpr (Excl::enabled) return !excluded(i, j) && !excluded(j, i);
-      return true;
-    };
     double max_inactive = 0.0;
-    near.for_each_pair_candidate(g.pos[i], hi, [&](auto jj, const Vec3&, double r2) {
+    near.for_each_pair_candidate(g.pos[i], g.hsml[i], [&](auto jj, const Vec3&, double r2) {
       const auto j = static_cast<std::size_t>(jj);
-      if (j < g.n && in_pair(j, r2)) {
+      if (j < g.n && in_pair(i, j, r2)) {
         dt_min = std::min(dt_min, dt_in[j]);
         if (!is_active[j]) max_inactive = std::max(max_inactive, dt_in[j]);
       }
     });
-    dt_max_inactive[k] = max_inactive;
     res.min_neighbour_dt[k] = dt_min;
     if (dt_gas[i] > factor * dt_min) {
       dt_gas[i] = factor * dt_min;
-      ++res.n_limited;
+      ++n_limited;
     }
-    // Second sweep only when some inactive neighbour's step is long enough
-    // to need waking (rare), known from the first sweep.
+    // A second sweep only when some inactive neighbour's step is long
+    // enough to need waking (rare), known from the first sweep.
+    may_wake[k] = max_inactive > factor * dt_gas[i];
+  });
+  res.n_limited = n_limited;
+  for (std::size_t k = 0; k < active.size(); ++k) {
+    if (!may_wake[k]) continue;
+    const std::size_t i = active[k];
     const double wake_above = factor * dt_gas[i];
-    if (dt_max_inactive[k] <= wake_above) return;
-    near.for_each_pair_candidate(g.pos[i], hi, [&](auto jj, const Vec3&, double r2) {
+    finder.for_each_pair_candidate(g.pos[i], g.hsml[i], [&](auto jj, const Vec3&, double r2) {
       const auto j = static_cast<std::size_t>(jj);
-      if (j < g.n && in_pair(j, r2) && !is_active[j] && dt_in[j] > wake_above)
+      if (j < g.n && in_pair(i, j, r2) && !is_active[j] && dt_in[j] > wake_above)
         woken[j] = woken[j] > 0.0 ? std::min(woken[j], wake_above) : wake_above;
     });
-  });
+  }
   for (std::size_t j = 0; j < g.n; ++j)
     if (woken[j] > 0.0) {
       res.wake.push_back(j);

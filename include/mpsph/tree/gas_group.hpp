@@ -17,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "mpsph/core/threads.hpp"
 #include "mpsph/tree/tree.hpp"
 
 namespace mpsph::tree {
@@ -159,19 +160,23 @@ inline constexpr double kGroupExtent = 0.7;
 inline constexpr double kGroupHRatio = 1.3;
 inline constexpr double kGroupReach = 1.1;
 
-// body(finder, k) for every target i = targets[k], where finder answers i's queries
-// exactly as `tree` would (gather spheres, or with `pairs` pair queries);
-// targets with no valid h yet, or alone in their run, use the tree itself.
-template <class Body>
-void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
-                   std::span<const std::size_t> targets, bool pairs, Body&& body) {
-  GasGroup group(tree);
+// The runs of `targets` (above): [begin, end) index ranges; a run of one is
+// a target with no valid h yet or alone, which queries the tree itself.
+struct TargetRun {
+  std::size_t begin, end;
+  Vec3 centre;
+  double extent, hmax;
+};
+
+inline std::vector<TargetRun> target_runs(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
+                                          std::span<const std::size_t> targets) {
+  std::vector<TargetRun> runs;
   const auto valid = [&](std::size_t i) { return h[i] > 0.0 && std::isfinite(h[i]); };
   std::size_t a = 0;
   while (a < targets.size()) {
     const std::size_t ia = targets[a];
     if (!valid(ia)) {
-      body(tree, a);
+      runs.push_back({a, a + 1, {}, 0.0, 0.0});
       ++a;
       continue;
     }
@@ -199,7 +204,7 @@ void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const 
       hmin = hm;
     }
     if (b - a == 1) {
-      body(tree, a);
+      runs.push_back({a, a + 1, {}, 0.0, 0.0});
       ++a;
       continue;
     }
@@ -212,11 +217,34 @@ void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const 
       const double d2 = tree.minimum_image(x[2] - centre[2]);
       extent = std::max(extent, std::sqrt(d0 * d0 + d1 * d1 + d2 * d2));
     }
-    if (pairs) group.gather_pairs(centre, extent, hmax);
-    else group.gather_spheres(centre, extent, kGroupReach * hmax);
-    for (std::size_t m = a; m < b; ++m) body(group, m);
+    runs.push_back({a, b, centre, extent, hmax});
     a = b;
   }
+  return runs;
+}
+
+// body(finder, k) for every target i = targets[k], where finder answers i's queries
+// exactly as `tree` would (gather spheres, or with `pairs` pair queries);
+// targets with no valid h yet, or alone in their run, use the tree itself.
+// With `threads`, the runs are shared between the threads (core/threads.hpp):
+// body must then write only what belongs to target k.
+template <class Body>
+void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
+                   std::span<const std::size_t> targets, bool pairs, bool threads, Body&& body) {
+  const std::vector<TargetRun> runs = target_runs(tree, pos, h, targets);
+  const auto visit = [&](GasGroup& group, std::size_t r) {
+    const TargetRun& run = runs[r];
+    if (run.end - run.begin == 1) return body(tree, run.begin);
+    if (pairs) group.gather_pairs(run.centre, run.extent, run.hmax);
+    else group.gather_spheres(run.centre, run.extent, kGroupReach * run.hmax);
+    for (std::size_t m = run.begin; m < run.end; ++m) body(group, m);
+  };
+  if (threads) {
+    parallel_for(runs.size(), [&] { return GasGroup(tree); }, visit);
+    return;
+  }
+  GasGroup group(tree);
+  for (std::size_t r = 0; r < runs.size(); ++r) visit(group, r);
 }
 
 }  // namespace mpsph::tree

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cstdio>
 
@@ -298,6 +299,33 @@ TEST(TreeGravity, MissingOldAccelerationsUseTheGroupsOrTheGeometricCriterion) {
   double ca = 0, cc = 0;
   for (std::size_t i : h.sample) ca += cost_a[i], cc += cost_c[i];
   EXPECT_GT(cc, 1.5 * ca) << "the geometric fallback opens more than the relative criterion";
+}
+
+// Groups are shared between threads; each writes only its members, so the
+// forces are bit-identical on 1, 2 and 4 threads.
+TEST(TreeGravity, ForcesAreBitIdenticalOnOneTwoAndFourThreads) {
+  const Halo h = make_halo(20000, true, 2000);
+  const std::size_t n = h.pos.size();
+  std::vector<double> aold(n);
+  for (std::size_t i = 0; i < n; ++i) aold[i] = 1.0 / (1.0 + norm(h.pos[i]));
+  GravityParams p;
+  p.quadrupole = true;
+  std::vector<Vec3> ref(n);
+  std::vector<double> ref_pot(n);
+  std::vector<std::uint32_t> ref_cost(n);
+  omp_set_num_threads(1);
+  tree_gravity(h.tree, h.pos, h.hsoft, h.all, aold, p, {ref, ref_pot, ref_cost});
+  for (int threads : {2, 4}) {
+    omp_set_num_threads(threads);
+    std::vector<Vec3> acc(n);
+    std::vector<double> pot(n);
+    std::vector<std::uint32_t> cost(n);
+    tree_gravity(h.tree, h.pos, h.hsoft, h.all, aold, p, {acc, pot, cost});
+    EXPECT_EQ(acc, ref) << threads << " threads";
+    EXPECT_EQ(pot, ref_pot) << threads << " threads";
+    EXPECT_EQ(cost, ref_cost) << threads << " threads";
+  }
+  omp_set_num_threads(1);
 }
 
 TEST(TreeGravity, BadInputIsAnError) {

@@ -72,7 +72,7 @@ void check_grouped_equals_tree(double box) {
   for (const bool pairs : {false, true}) {
     std::vector<int> visits(gas.pos.size(), 0);
     std::size_t served_by_groups = 0, grown = 0;
-    visit_targets(t, gas.pos, gas.h, targets, pairs, [&](const auto& near, std::size_t k) {
+    visit_targets(t, gas.pos, gas.h, targets, pairs, /*threads=*/false, [&](const auto& near, std::size_t k) {
       const std::size_t i = targets[k];
       ++visits[i];
       if constexpr (std::is_same_v<std::decay_t<decltype(near)>, GasGroup>) ++served_by_groups;
@@ -112,7 +112,7 @@ TEST(GasGroup, TargetsWithoutSmoothingLengthWalkTheTree) {
   std::vector<std::size_t> targets(h.size());
   for (std::size_t i = 0; i < targets.size(); ++i) targets[i] = i;
   std::size_t n = 0;
-  visit_targets(t, gas.pos, h, targets, false, [&](const auto& near, std::size_t k) {
+  visit_targets(t, gas.pos, h, targets, false, /*threads=*/false, [&](const auto& near, std::size_t k) {
     const std::size_t i = targets[k];
     ++n;
     if (h[i] == 0.0) {
