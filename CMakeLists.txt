@@ -41,7 +41,10 @@ set(MPSPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-unknown-pragmas 
 # reorder a floating-point sum otherwise); the order is fixed by the build.
 # -fno-math-errno: nothing reads errno after a math call, and without it
 # every sqrt carries a branch to the library that stops vectorisation.
-set(MPSPH_OPT -fopenmp-simd -fno-math-errno)
+# -ffp-contract=off: GCC would otherwise fuse a*b+c into one FMA wherever
+# its scheduling of each inlined copy allows, so two instantiations of one
+# loop (standard and decoupled SPH) could round differently.
+set(MPSPH_OPT -fopenmp-simd -fno-math-errno -ffp-contract=off)
 if(MPSPH_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
   list(APPEND MPSPH_OPT -march=native)
 endif()

@@ -18,6 +18,7 @@ void Simulation::form_stars() {
     ScopedTimer timer(timers_, area_of(starform_));
     const std::vector<starform::Spawn> spawns = starform_->choose(*this);
     if (!comm_.any(!spawns.empty())) return;
+    force_pairs_.invalidate();  // (the gas changes: the limiter searches its neighbours again)
     std::vector<std::size_t> parent(spawns.size()), whole;
     for (std::size_t k = 0; k < spawns.size(); ++k) {
       parent[k] = spawns[k].gas;

@@ -433,7 +433,9 @@ void Simulation::compute_hydro_forces() {
     for (std::size_t i = 0; i < s.n_gas(); ++i)
       dt_gas_[i] = started_ && steps_ > 0 ? seg_.interval(0, time::bin_ticks(bin[i])) : 0.0;
     decoupling_unbalanced_ +=
-        hydro_forces(s, gas_tree_, sph_, ws_active_gas(), dt_gas_, decoupling_, box_size_).unbalanced_energy;
+        hydro_forces(s, gas_tree_, sph_, ws_active_gas(), dt_gas_, decoupling_, box_size_,
+                     limiter_on_ ? &force_pairs_ : nullptr)
+            .unbalanced_energy;
   }
   // Total acceleration of the active particles.
   const Vec3* ga = gravity_on_ ? s.get<Vec3>("GravAcceleration").data() : nullptr;
@@ -531,7 +533,8 @@ void Simulation::apply_timestep_limiter() {
   const auto& wbin = s.get<std::uint8_t>("TimeBin");
   dt_gas_.resize(s.n_gas());
   for (std::size_t i = 0; i < s.n_gas(); ++i) dt_gas_[i] = seg_.interval(0, time::bin_ticks(wbin[i]));
-  sph::LimiterResult lim = hydro_limiter(s, gas_tree_, ws_active_gas(), dt_gas_, decoupling_, box_size_);
+  sph::LimiterResult lim =
+      hydro_limiter(s, gas_tree_, ws_active_gas(), dt_gas_, decoupling_, box_size_, &force_pairs_);
   for (std::size_t k = 0; k < active_gas_.size(); ++k) {
     const std::size_t i = active_gas_[k];
     const int b = time::bin_for_timestep(dt_gas_[ws_active_gas()[k]] * (1 + 1e-12), seg_);

@@ -167,6 +167,8 @@ void Simulation::supernovae() {
   if (distributed_) share_new_steps();
   std::vector<std::size_t> touched;  // local gas that received energy or mass
   std::vector<std::size_t> heated;   // ... thermal energy
+  // (heating changes entropies and smoothing lengths: the limiter searches its neighbours again)
+  if (!events.empty() || !handovers.empty()) force_pairs_.invalidate();
   if (!events.empty() || !handovers.empty()) {
     if (ws().n_gas() == 0) fail("feedback: a star released supernovae but no gas is left to receive them");
     const ParticleStore& s = ws();

@@ -367,6 +367,7 @@ class Simulation final : private RunAccess {
   std::vector<int> woken_cap_;          // ... and the bin the limiter allows them
   std::vector<std::size_t> all_gas_;  // 0 .. n_gas-1, for the drift's pressure prediction
   std::vector<double> dt_gas_;  // current step of every gas particle (viscosity limiter)
+  sph::PairLists force_pairs_;  // the force loop's pairs, for the limiter (sph/pair_lists.hpp)
   double eta_ = 0.025, dt_max_ = 0.01, dt_min_ = 0.0;
   bool limiter_on_ = true;
   std::uint64_t steps_ = 0, max_steps_ = 0;

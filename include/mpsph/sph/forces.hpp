@@ -13,12 +13,14 @@
 // and, for the viscosity limiter, each gas particle's current step length
 // dt_gas[j] (empty span: no limiter).
 // Outputs for active particles: HydroAcceleration, EntropyRate (dA/dt),
-// MaxSignalVelocity.
+// MaxSignalVelocity; with `pairs_out`, each target's neighbours for the
+// limiter (pair_lists.hpp).
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -27,6 +29,7 @@
 #include "mpsph/sph/gas_state.hpp"
 #include "mpsph/sph/kernel.hpp"
 #include "mpsph/sph/neighbours.hpp"
+#include "mpsph/sph/pair_lists.hpp"
 #include "mpsph/sph/params.hpp"
 
 namespace mpsph::sph {
@@ -51,7 +54,7 @@ inline double pressure_term(double f, double p, double rho) { return f * p / (rh
 template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
 ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Params& p,
                            std::span<const std::size_t> active, std::span<const double> dt_gas,
-                           const Excl& excl = {}) {
+                           const Excl& excl = {}, PairLists* pairs_out = nullptr) {
   const GasState g = bind_gas(store);
   const bool limiter = p.viscosity_limiter && !dt_gas.empty();
   if (!dt_gas.empty() && dt_gas.size() != g.n)
@@ -66,6 +69,7 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
   // energy is kept per target and summed in target order.
   std::atomic<std::size_t> n_pairs{0}, n_limited{0};
   std::vector<double> unbalanced(Excl::enabled && !dt_gas.empty() ? active.size() : 0);
+  if (pairs_out) pairs_out->prepare(active);
   visit_gas_targets(finder, g, active, true, /*threads=*/true, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
     const double hi = g.hsml[i], rhoi = g.rho[i], ci = g.sound[i], mi = g.mass[i];
@@ -81,7 +85,14 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       if (j >= g.n || j == i) return;
       const double hj = g.hsml[j];
       const double hmax = std::max(hi, hj);
-      if (r2 >= hmax * hmax || r2 <= 0.0) return;  // coincident particles have no line of centres
+      if (r2 >= hmax * hmax) return;
+      if (r2 <= 0.0) {  // coincident particles have no line of centres, but are neighbours for the limiter
+        if constexpr (Excl::enabled) {
+          if (excl(i, j) || excl(j, i)) return;
+        }
+        if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));
+        return;
+      }
       if constexpr (Excl::enabled) {
         const bool i_ignores_j = excl(i, j);
         if (i_ignores_j || excl(j, i)) {
@@ -93,6 +104,7 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
           return;
         }
       }
+      if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));
       const double r = std::sqrt(r2);
       const double dwi = kernel::dw_dr(r, hi);
       const double dwj = kernel::dw_dr(r, hj);

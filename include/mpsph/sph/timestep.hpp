@@ -12,8 +12,10 @@
 
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/particles.hpp"
+#include "mpsph/core/threads.hpp"
 #include "mpsph/sph/gas_state.hpp"
 #include "mpsph/sph/neighbours.hpp"
+#include "mpsph/sph/pair_lists.hpp"
 #include "mpsph/sph/params.hpp"
 
 namespace mpsph::sph {
@@ -48,13 +50,16 @@ struct LimiterResult {
 // as they were on entry (so the result does not depend on the order of
 // `active`). Steps on the power-of-two grid stay on the grid for factor = 4
 // (two bins). Then the wake list is built against the capped steps.
+// `pairs`: the force loop's pairs (pair_lists.hpp); used when they serve
+// `active`, which spares the search and gives the same neighbours.
 // With decoupling, pairs that either partner ignores exchange no force, so
 // no signal: they neither limit nor wake each other (a hot particle whose
 // kernel spans the galaxy because it ignores the cold gas would otherwise
 // hold every particle in it to 4x its step).
 template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
 LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::span<const std::size_t> active,
-                              std::span<double> dt_gas, double factor = 4.0, const Excl& excluded = {}) {
+                              std::span<double> dt_gas, double factor = 4.0, const Excl& excluded = {},
+                              const PairLists* pairs = nullptr) {
   const GasState g = bind_gas(store);
   if (dt_gas.size() != g.n) throw Error("SPH limiter: step-length array does not match the gas count");
   const std::vector<double> dt_in(dt_gas.begin(), dt_gas.end());
@@ -69,24 +74,35 @@ LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::s
 
   // The first sweep runs on several threads (each target writes its own
   // entries); the wake-ups, which write to neighbours, follow in target order.
-  std::atomic<std::size_t> n_limited{0};
-  std::vector<std::uint8_t> may_wake(active.size(), 0);
+  // The neighbours come from the force loop's pairs when they serve these
+  // targets, else from a search.
+  const bool listed = pairs && pairs->serve(active);
   const auto in_pair = [&](std::size_t i, std::size_t j, double r2) {
     const double hmax = std::max(g.hsml[i], g.hsml[j]);
     if (!(j < g.n && j != i && r2 < hmax * hmax)) return false;
     if constexpr (Excl::enabled) return !excluded(i, j) && !excluded(j, i);
     return true;
   };
-  visit_gas_targets(finder, g, active, true, /*threads=*/true, [&](const auto& near, const std::size_t k) {
+  const auto for_each_neighbour = [&](const auto& near, std::size_t k, auto&& f) {
+    const std::size_t i = active[k];
+    if (listed) {
+      for (const std::uint32_t j : pairs->of(k)) f(std::size_t(j));
+      return;
+    }
+    near.for_each_pair_candidate(g.pos[i], g.hsml[i], [&](auto jj, const Vec3&, double r2) {
+      const auto j = static_cast<std::size_t>(jj);
+      if (j < g.n && in_pair(i, j, r2)) f(j);
+    });
+  };
+  std::atomic<std::size_t> n_limited{0};
+  std::vector<std::uint8_t> may_wake(active.size(), 0);
+  const auto first_sweep = [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
     double dt_min = std::numeric_limits<double>::infinity();
     double max_inactive = 0.0;
-    near.for_each_pair_candidate(g.pos[i], g.hsml[i], [&](auto jj, const Vec3&, double r2) {
-      const auto j = static_cast<std::size_t>(jj);
-      if (j < g.n && in_pair(i, j, r2)) {
-        dt_min = std::min(dt_min, dt_in[j]);
-        if (!is_active[j]) max_inactive = std::max(max_inactive, dt_in[j]);
-      }
+    for_each_neighbour(near, k, [&](std::size_t j) {
+      dt_min = std::min(dt_min, dt_in[j]);
+      if (!is_active[j]) max_inactive = std::max(max_inactive, dt_in[j]);
     });
     res.min_neighbour_dt[k] = dt_min;
     if (dt_gas[i] > factor * dt_min) {
@@ -96,15 +112,17 @@ LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::s
     // A second sweep only when some inactive neighbour's step is long
     // enough to need waking (rare), known from the first sweep.
     may_wake[k] = max_inactive > factor * dt_gas[i];
-  });
+  };
+  if (listed)
+    parallel_for(active.size(), [] { return 0; }, [&](int, std::size_t k) { first_sweep(finder, k); });
+  else
+    visit_gas_targets(finder, g, active, true, /*threads=*/true, first_sweep);
   res.n_limited = n_limited;
   for (std::size_t k = 0; k < active.size(); ++k) {
     if (!may_wake[k]) continue;
-    const std::size_t i = active[k];
-    const double wake_above = factor * dt_gas[i];
-    finder.for_each_pair_candidate(g.pos[i], g.hsml[i], [&](auto jj, const Vec3&, double r2) {
-      const auto j = static_cast<std::size_t>(jj);
-      if (j < g.n && in_pair(i, j, r2) && !is_active[j] && dt_in[j] > wake_above)
+    const double wake_above = factor * dt_gas[active[k]];
+    for_each_neighbour(finder, k, [&](std::size_t j) {
+      if (!is_active[j] && dt_in[j] > wake_above)
         woken[j] = woken[j] > 0.0 ? std::min(woken[j], wake_above) : wake_above;
     });
   }

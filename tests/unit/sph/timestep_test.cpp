@@ -137,3 +137,56 @@ TEST(SphTimestep, DecoupledNeighboursAreNeitherLimitedNorWoken) {
   dt3[hot] = 1.0 / 64.0;
   EXPECT_GT(limit_timesteps(s, f, active, std::span<double>(dt3)).n_limited, 20u);
 }
+
+// Issue 19 item 3: the limiter reads its neighbours from the force loop's
+// pairs instead of searching; the pairs that exchange forces are exactly
+// its neighbours, so the result is the same, with decoupling as without,
+// and lists made for other targets or invalidated are not used.
+TEST(SphTimestep, LimiterOnTheForceLoopsPairsEqualsItsOwnSearch) {
+  for (const bool decoupled : {false, true}) {
+    ParticleStore s;
+    sph::testing::fill_random(s, 1500, 1.0, 1.0, 0.2, 31);
+    Params p;
+    sph::testing::run_all_active(s, p, 1.0, 1.0);
+    auto& a = s.get<double>(field::entropy);
+    for (std::size_t i = 0; i < s.n_gas(); i += 7) a[i] *= 1e3;  // hot particles that decoupling separates
+    update_thermodynamics(s, p, all_gas(s));
+    const GasState g = bind_gas(s);
+    const EntropyDecoupling dec(g, 50.0);
+    BruteForceFinder f(s.pos(), s.n_gas(), s.get<double>(field::hsml), 1.0);
+    std::vector<std::size_t> active;
+    for (std::size_t i = 0; i < g.n; i += 2) active.push_back(i);
+    std::vector<double> dt_force(g.n, 0.0);
+    PairLists lists;
+    if (decoupled) compute_forces(s, f, p, active, dt_force, dec, &lists);
+    else compute_forces(s, f, p, active, dt_force, NoExclusion{}, &lists);
+    ASSERT_TRUE(lists.serve(active));
+    std::vector<double> dt0(g.n);
+    for (std::size_t i = 0; i < g.n; ++i) dt0[i] = 0.001 * double(1 << (i % 6));
+    const auto limit = [&](const PairLists* l, std::vector<double>& dt) {
+      dt = dt0;
+      return decoupled ? limit_timesteps(s, f, active, std::span<double>(dt), 4.0, dec, l)
+                       : limit_timesteps(s, f, active, std::span<double>(dt), 4.0, NoExclusion{}, l);
+    };
+    std::vector<double> dt_search, dt_lists;
+    const LimiterResult searched = limit(nullptr, dt_search);
+    const LimiterResult listed = limit(&lists, dt_lists);
+    const std::string what = decoupled ? "decoupled" : "standard";
+    EXPECT_GT(searched.n_limited, 0u) << what;
+    EXPECT_FALSE(searched.wake.empty()) << what;
+    EXPECT_EQ(dt_lists, dt_search) << what;
+    EXPECT_EQ(listed.min_neighbour_dt, searched.min_neighbour_dt) << what;
+    EXPECT_EQ(listed.wake, searched.wake) << what;
+    EXPECT_EQ(listed.wake_dt, searched.wake_dt) << what;
+    // Lists that do not serve the targets are ignored: an empty list for
+    // every target would otherwise limit nobody.
+    PairLists empty;
+    empty.prepare(active);
+    std::vector<double> dt_empty;
+    EXPECT_EQ(limit(&empty, dt_empty).n_limited, 0u) << "the lists are used when they serve";
+    empty.invalidate();
+    EXPECT_EQ(limit(&empty, dt_empty).n_limited, searched.n_limited) << "invalidated lists are not used";
+    std::vector<std::size_t> others(active.begin() + 1, active.end());
+    EXPECT_FALSE(lists.serve(others));
+  }
+}
