@@ -60,8 +60,8 @@ std::vector<double> errors(const Halo& h, const std::vector<Vec3>& acc) {
 }
 double quantile(const std::vector<double>& e, double q) { return e[static_cast<std::size_t>(q * (e.size() - 1))]; }
 
-// GADGET's start-up: geometric pass, then the relative criterion with those |a|.
-std::vector<Vec3> relative_force(const Halo& h, double alpha, bool quad, std::vector<std::uint32_t>* cost = nullptr) {
+// |a| of a geometric (theta = 0.5) pass over every particle: GADGET's a_old at start-up.
+std::vector<double> start_up_a_old(const Halo& h) {
   const std::size_t n = h.pos.size();
   std::vector<Vec3> acc(n);
   GravityParams p;
@@ -70,6 +70,15 @@ std::vector<Vec3> relative_force(const Halo& h, double alpha, bool quad, std::ve
   tree_gravity(h.tree, h.pos, h.hsoft, h.all, {}, p, {acc, {}, {}});
   std::vector<double> aold(n);
   for (std::size_t i = 0; i < n; ++i) aold[i] = norm(acc[i]);
+  return aold;
+}
+
+// GADGET's start-up: geometric pass, then the relative criterion with those |a|.
+std::vector<Vec3> relative_force(const Halo& h, double alpha, bool quad, std::vector<std::uint32_t>* cost = nullptr) {
+  const std::size_t n = h.pos.size();
+  std::vector<Vec3> acc(n);
+  const std::vector<double> aold = start_up_a_old(h);
+  GravityParams p;
   p.opening = Opening::Relative;
   p.alpha = alpha;
   p.quadrupole = quad;
@@ -222,15 +231,10 @@ TEST(TreeGravity, MixedSofteningsMatchDirectSumClosely) {
 // node's box, so every group size must keep the accuracy target whether all
 // particles or a sparse few are active.
 TEST(TreeGravity, EveryGroupSizeMeetsOnePercentAt99thAllActiveAndSparse) {
-  Halo h = make_halo(20000, false, 2000);
+  const Halo h = make_halo(20000, false, 2000);
   const std::size_t n = h.pos.size();
-  std::vector<Vec3> acc(n);
+  const std::vector<double> aold = start_up_a_old(h);
   GravityParams p;
-  p.opening = Opening::Geometric;
-  tree_gravity(h.tree, h.pos, h.hsoft, h.all, {}, p, {acc, {}, {}});
-  std::vector<double> aold(n);
-  for (std::size_t i = 0; i < n; ++i) aold[i] = norm(acc[i]);
-  p.opening = Opening::Relative;
   p.alpha = 0.005;
   for (std::uint32_t g : {1u, 16u, 128u, 2000u}) {
     p.group_size = g;
@@ -276,12 +280,8 @@ TEST(TreeGravity, ForceDoesNotDependOnWhichOthersAreActive) {
 TEST(TreeGravity, MissingOldAccelerationsUseTheGroupsOrTheGeometricCriterion) {
   const Halo h = make_halo(20000, false, 2000);
   const std::size_t n = h.pos.size();
-  std::vector<Vec3> acc(n);
+  const std::vector<double> aold = start_up_a_old(h);
   GravityParams p;
-  p.opening = Opening::Geometric;
-  tree_gravity(h.tree, h.pos, h.hsoft, h.all, {}, p, {acc, {}, {}});
-  std::vector<double> aold(n);
-  for (std::size_t i = 0; i < n; ++i) aold[i] = norm(acc[i]);
   std::vector<double> holes = aold;
   for (std::size_t k = 0; k < h.sample.size(); k += 2) holes[h.sample[k]] = 0.0;
   p.opening = Opening::Relative;
