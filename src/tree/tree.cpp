@@ -5,11 +5,9 @@
 #include <limits>
 #include <string>
 #include <utility>
-#include <vector>
 
 #include "mpsph/core/archive.hpp"
 #include "mpsph/core/error.hpp"
-#include "mpsph/core/threads.hpp"
 
 namespace mpsph::tree {
 
@@ -244,36 +242,6 @@ void Tree::update_hmax(std::span<const double> h) {
   }
 }
 
-void Tree::refit_node(std::uint32_t m) {
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  Node& nd = nodes_[m];
-  Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
-  if (nd.leaf) {
-    leaf_moments(nd);
-    for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k)
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], pos_[k][a]);
-        hi[a] = std::max(hi[a], pos_[k][a]);
-      }
-  } else {
-    internal_moments(m);
-    for (std::uint32_t c = m + 1; c < nd.next; c = nodes_[c].next)
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], ext_lo_[c][a]);
-        hi[a] = std::max(hi[a], ext_hi_[c][a]);
-      }
-  }
-  ext_lo_[m] = lo;
-  ext_hi_[m] = hi;
-  // The walk's opening tests (distance to the com, and the 20%-enlarged
-  // cube around `centre`) assume the cube of side l around the centre
-  // holds the node's particles; never below the built cell side, so a
-  // refit is never less conservative than the build it came from.
-  double half = 0.5 * cell_side_[m];
-  for (int a = 0; a < 3; ++a) half = std::max({half, hi[a] - nd.centre[a], nd.centre[a] - lo[a]});
-  nd.side = 2.0 * half;
-}
-
 void Tree::refit(std::span<const Vec3> pos, std::span<const double> h) {
   const std::size_t n = order_.size();
   if (nodes_.empty() && n == 0 && !pos.empty()) throw Error("tree refit: the tree was never built");
@@ -294,27 +262,38 @@ void Tree::refit(std::span<const Vec3> pos, std::span<const double> h) {
     if (!h.empty()) h_[k] = i < n_gas_ ? h[i] : 0.0;
   }
 
-  // Reverse pre-order visits children before parents. The subtrees below
-  // a cut of about 1/64 of the particles are disjoint ranges of nodes_:
-  // they are refitted on the threads, then the nodes above the cut in
-  // reverse order. Each node sees the same children either way.
+  // Reverse pre-order visits children before parents.
+  constexpr double inf = std::numeric_limits<double>::infinity();
   ext_lo_.resize(nodes_.size());
   ext_hi_.resize(nodes_.size());
-  const std::uint32_t cut = std::max<std::uint32_t>(64, static_cast<std::uint32_t>(n / 64));
-  std::vector<std::uint32_t> subtrees, above;
-  for (std::uint32_t m = 0; m < nodes_.size();) {
-    if (nodes_[m].leaf || nodes_[m].count <= cut) {
-      subtrees.push_back(m);
-      m = nodes_[m].next;
+  for (std::size_t m = nodes_.size(); m-- > 0;) {
+    Node& nd = nodes_[m];
+    Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
+    if (nd.leaf) {
+      leaf_moments(nd);
+      for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k)
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], pos_[k][a]);
+          hi[a] = std::max(hi[a], pos_[k][a]);
+        }
     } else {
-      above.push_back(m);
-      ++m;
+      internal_moments(static_cast<std::uint32_t>(m));
+      for (std::uint32_t c = static_cast<std::uint32_t>(m) + 1; c < nd.next; c = nodes_[c].next)
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], ext_lo_[c][a]);
+          hi[a] = std::max(hi[a], ext_hi_[c][a]);
+        }
     }
+    ext_lo_[m] = lo;
+    ext_hi_[m] = hi;
+    // The walk's opening tests (distance to the com, and the 20%-enlarged
+    // cube around `centre`) assume the cube of side l around the centre
+    // holds the node's particles; never below the built cell side, so a
+    // refit is never less conservative than the build it came from.
+    double half = 0.5 * cell_side_[m];
+    for (int a = 0; a < 3; ++a) half = std::max({half, hi[a] - nd.centre[a], nd.centre[a] - lo[a]});
+    nd.side = 2.0 * half;
   }
-  parallel_for(subtrees.size(), [] { return 0; }, [&](int, std::size_t k) {
-    for (std::uint32_t m = nodes_[subtrees[k]].next; m-- > subtrees[k];) refit_node(m);
-  });
-  for (std::size_t k = above.size(); k-- > 0;) refit_node(above[k]);
   if (!quad_.empty()) compute_quadrupoles();
 }
 

@@ -154,7 +154,6 @@ class Tree {
  private:
   std::uint32_t build_node(std::uint32_t first, std::uint32_t count, int level, int bucket);
   void leaf_moments(Node& nd) const;
-  void refit_node(std::uint32_t m);  // moments, gas box and extent of node m from its particles or children
   void internal_moments(std::uint32_t n);
   void compute_quadrupoles();
   // Coordinate a of gas position p as the image nearest the centre c

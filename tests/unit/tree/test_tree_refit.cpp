@@ -3,7 +3,6 @@
 // now, and the gravity walk as accurate as on a fresh build.
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -226,35 +225,6 @@ TEST(TreeRefit, RefitAtTheBuildPositionsChangesNothing) {
     EXPECT_EQ(a.gas_hi, b.gas_hi);
     EXPECT_NEAR(a.side, b.side, 1e-12 * b.side);
     EXPECT_EQ(t.quadrupoles()[n], quad[n]);
-  }
-}
-
-// The subtrees below the cut are refitted on the threads: every node ends
-// bit-identical on 1, 2 and 4 threads, periodic and open.
-TEST(TreeRefit, RefitIsBitIdenticalOnOneTwoAndFourThreads) {
-  for (const double box : {0.0, 1.0}) {
-    Cloud c = make_cloud(20000, 10000, 41);
-    std::vector<std::vector<Node>> nodes;
-    for (int threads : {1, 2, 4}) {
-      omp_set_num_threads(threads);
-      Tree t;
-      t.build(input(c), {16, box, true});
-      Cloud d = c;
-      drift(d, 0.01, box, 42);
-      t.refit(d.pos, d.h);
-      nodes.push_back(t.nodes());
-    }
-    omp_set_num_threads(1);
-    for (std::size_t k = 1; k < nodes.size(); ++k) {
-      ASSERT_EQ(nodes[k].size(), nodes[0].size());
-      std::size_t differ = 0;
-      for (std::size_t n = 0; n < nodes[0].size(); ++n) {
-        const Node &a = nodes[k][n], &b = nodes[0][n];
-        differ += a.com != b.com || a.mass != b.mass || a.side != b.side || a.hmax != b.hmax || a.gas_lo != b.gas_lo ||
-                  a.gas_hi != b.gas_hi || a.hsoft_max != b.hsoft_max;
-      }
-      EXPECT_EQ(differ, 0u) << "box " << box << ", run " << k;
-    }
   }
 }
 
