@@ -28,6 +28,8 @@ find_package(GSL)
 mpsph_require(GSL_FOUND "GSL" "libgsl-dev")
 find_package(Eigen3 3.3 NO_MODULE)
 mpsph_require(Eigen3_FOUND "Eigen3" "libeigen3-dev")
+find_package(OpenMP COMPONENTS CXX)
+mpsph_require(OpenMP_CXX_FOUND "OpenMP (GCC's libgomp)" "libgomp1")
 find_package(PkgConfig)
 mpsph_require(PkgConfig_FOUND "pkg-config" "pkg-config")
 pkg_check_modules(FFTW3 IMPORTED_TARGET fftw3)
@@ -35,7 +37,14 @@ mpsph_require(FFTW3_FOUND "FFTW3" "libfftw3-dev")
 
 # -Wno-restrict: GCC 12 false positive in <string> at -O3 (GCC bug 105329).
 set(MPSPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-unknown-pragmas -Wno-restrict)
-set(MPSPH_OPT "")
+# -fopenmp-simd: `omp simd` reductions in the inner loops vectorise (GCC may not
+# reorder a floating-point sum otherwise); the order is fixed by the build.
+# -fno-math-errno: nothing reads errno after a math call, and without it
+# every sqrt carries a branch to the library that stops vectorisation.
+# -ffp-contract=off: GCC would otherwise fuse a*b+c into one FMA wherever
+# its scheduling of each inlined copy allows, so two instantiations of one
+# loop (standard and decoupled SPH) could round differently.
+set(MPSPH_OPT -fopenmp-simd -fno-math-errno -ffp-contract=off)
 if(MPSPH_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
   list(APPEND MPSPH_OPT -march=native)
 endif()
@@ -77,7 +86,7 @@ function(mpsph_area name)
   set_property(GLOBAL APPEND PROPERTY MPSPH_AREA_LIBS mpsph_${name})
 endfunction()
 
-mpsph_area(core LIBS MPI::MPI_CXX GSL::gsl Eigen3::Eigen)
+mpsph_area(core LIBS MPI::MPI_CXX OpenMP::OpenMP_CXX GSL::gsl Eigen3::Eigen)
 target_compile_definitions(mpsph_core PRIVATE MPSPH_VERSION="${PROJECT_VERSION}")
 target_include_directories(mpsph_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(mpsph_core mpsph_git_version)
