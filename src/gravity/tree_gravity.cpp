@@ -30,7 +30,6 @@ void check_common(std::size_t n, std::span<const Vec3> pos, std::span<const doub
   }
 }
 
-
 // The group node of curve position rk: the first node on the way down from
 // the root that is a leaf or holds at most `max_count` particles (children of
 // n are n+1, then each one's `next`, in curve order).
