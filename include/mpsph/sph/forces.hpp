@@ -86,17 +86,10 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       const double hj = g.hsml[j];
       const double hmax = std::max(hi, hj);
       if (r2 >= hmax * hmax) return;
-      if (r2 <= 0.0) {  // coincident particles have no line of centres, but are neighbours for the limiter
-        if constexpr (Excl::enabled) {
-          if (excl(i, j) || excl(j, i)) return;
-        }
-        if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));
-        return;
-      }
       if constexpr (Excl::enabled) {
         const bool i_ignores_j = excl(i, j);
         if (i_ignores_j || excl(j, i)) {
-          if (!i_ignores_j && r2 < hi * hi) {  // j is in i's density, not in its force
+          if (!i_ignores_j && r2 < hi * hi && r2 > 0.0) {  // j is in i's density, not in its force
             const double r = std::sqrt(r2);
             const Vec3 dv{vi[0] - g.vel[j][0], vi[1] - g.vel[j][1], vi[2] - g.vel[j][2]};
             unbalanced_sum -= g.mass[j] * kernel::dw_dr(r, hi) * (dx[0] * dv[0] + dx[1] * dv[1] + dx[2] * dv[2]) / r;
@@ -104,7 +97,8 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
           return;
         }
       }
-      if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));
+      if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));  // (the limiter's neighbours)
+      if (r2 <= 0.0) return;  // coincident particles have no line of centres
       const double r = std::sqrt(r2);
       const double dwi = kernel::dw_dr(r, hi);
       const double dwj = kernel::dw_dr(r, hj);

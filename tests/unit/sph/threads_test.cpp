@@ -116,6 +116,7 @@ TEST(SphThreads, DensityForcesAndLimiterAreBitIdenticalOnOneTwoAndFourThreads) {
 // A failure inside a threaded loop is the serial loop's error: the one of
 // the first failing target, as an mpsph::Error, not a crash.
 TEST(SphThreads, AnErrorInsideAThreadedLoopReachesTheCaller) {
+  std::string serial;  // the one-thread message
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     ParticleStore s;
@@ -131,9 +132,8 @@ TEST(SphThreads, AnErrorInsideAThreadedLoopReachesTheCaller) {
       message = e.what();
     }
     EXPECT_NE(message.find("did not converge"), std::string::npos) << threads << " threads: " << message;
-    static std::string first;
-    if (threads == 1) first = message;
-    else EXPECT_EQ(message, first);
+    if (threads == 1) serial = message;
+    else EXPECT_EQ(message, serial);
   }
   omp_set_num_threads(1);
 }
