@@ -147,9 +147,10 @@ class GasGroup {
   bool scatter_ = false;
 };
 
-// Groups of targets: runs of consecutive entries of `targets` (store indices
-// of gas, in store order, which the simulation keeps along the Peano-Hilbert
-// curve) whose h differ by at most kGroupHRatio and whose bounding box has a
+// Groups of targets: runs of targets consecutive along the tree's
+// Peano-Hilbert curve (tree.rank(); the store is put in curve order only at
+// synchronisation points, and in a collapse it is far from that order in
+// between) whose h differ by at most kGroupHRatio and whose bounding box has a
 // half-diagonal of at most kGroupExtent * (smallest h in the run), up to
 // kGroupSize targets: a run mixing small and large h would make every small-h
 // target scan the large-h targets' reach (docs/performance.md). Each run
@@ -160,21 +161,45 @@ inline constexpr double kGroupExtent = 0.7;
 inline constexpr double kGroupHRatio = 1.3;
 inline constexpr double kGroupReach = 1.1;
 
-// The runs of `targets` (above): [begin, end) index ranges; a run of one is
+// The runs of `targets` (above): `seq` lists the positions k of targets in
+// curve order, and each run is the range [begin, end) of seq; a run of one is
 // a target with no valid h yet or alone, which queries the tree itself.
 struct TargetRun {
   std::size_t begin, end;
   Vec3 centre;
   double extent, hmax;
 };
-
-inline std::vector<TargetRun> target_runs(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
-                                          std::span<const std::size_t> targets) {
+struct TargetRuns {
+  std::vector<std::uint32_t> seq;
   std::vector<TargetRun> runs;
+};
+
+// Positions k of targets sorted by their place on the tree's curve (targets
+// the tree does not know keep their relative order, after the others).
+inline std::vector<std::uint32_t> curve_sequence(const Tree& tree, std::span<const std::size_t> targets) {
+  std::vector<std::uint32_t> seq(targets.size());
+  for (std::size_t k = 0; k < seq.size(); ++k) seq[k] = static_cast<std::uint32_t>(k);
+  const auto& rank = tree.rank();
+  const auto place = [&](std::uint32_t k) -> std::uint64_t {
+    const std::size_t i = targets[k];
+    return i < rank.size() ? rank[i] : std::uint64_t(rank.size()) + k;
+  };
+  bool sorted = true;
+  for (std::size_t k = 1; k < seq.size() && sorted; ++k) sorted = place(seq[k - 1]) < place(seq[k]);
+  if (!sorted) std::sort(seq.begin(), seq.end(), [&](auto a, auto b) { return place(a) < place(b); });
+  return seq;
+}
+
+inline TargetRuns target_runs(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
+                              std::span<const std::size_t> targets) {
+  TargetRuns out{curve_sequence(tree, targets), {}};
+  const std::vector<std::uint32_t>& seq = out.seq;
+  std::vector<TargetRun>& runs = out.runs;
   const auto valid = [&](std::size_t i) { return h[i] > 0.0 && std::isfinite(h[i]); };
+  const auto target = [&](std::size_t m) { return targets[seq[m]]; };
   std::size_t a = 0;
-  while (a < targets.size()) {
-    const std::size_t ia = targets[a];
+  while (a < seq.size()) {
+    const std::size_t ia = target(a);
     if (!valid(ia)) {
       runs.push_back({a, a + 1, {}, 0.0, 0.0});
       ++a;
@@ -185,8 +210,8 @@ inline std::vector<TargetRun> target_runs(const Tree& tree, std::span<const Vec3
     Vec3 lo{0.0, 0.0, 0.0}, hi{0.0, 0.0, 0.0};
     double hmax = h[ia], hmin = h[ia];
     std::size_t b = a + 1;
-    for (; b < targets.size() && b - a < kGroupSize; ++b) {
-      const std::size_t ib = targets[b];
+    for (; b < seq.size() && b - a < kGroupSize; ++b) {
+      const std::size_t ib = target(b);
       if (!valid(ib)) break;
       Vec3 nlo = lo, nhi = hi;
       for (int k = 0; k < 3; ++k) {
@@ -211,7 +236,7 @@ inline std::vector<TargetRun> target_runs(const Tree& tree, std::span<const Vec3
     const Vec3 centre{xa[0] + 0.5 * (lo[0] + hi[0]), xa[1] + 0.5 * (lo[1] + hi[1]), xa[2] + 0.5 * (lo[2] + hi[2])};
     double extent = 0.0;
     for (std::size_t m = a; m < b; ++m) {
-      const Vec3& x = pos[targets[m]];
+      const Vec3& x = pos[target(m)];
       const double d0 = tree.minimum_image(x[0] - centre[0]);
       const double d1 = tree.minimum_image(x[1] - centre[1]);
       const double d2 = tree.minimum_image(x[2] - centre[2]);
@@ -220,7 +245,7 @@ inline std::vector<TargetRun> target_runs(const Tree& tree, std::span<const Vec3
     runs.push_back({a, b, centre, extent, hmax});
     a = b;
   }
-  return runs;
+  return out;
 }
 
 // body(finder, k) for every target i = targets[k], where finder answers i's queries
@@ -231,13 +256,14 @@ inline std::vector<TargetRun> target_runs(const Tree& tree, std::span<const Vec3
 template <class Body>
 void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
                    std::span<const std::size_t> targets, bool pairs, bool threads, Body&& body) {
-  const std::vector<TargetRun> runs = target_runs(tree, pos, h, targets);
+  const TargetRuns tr = target_runs(tree, pos, h, targets);
+  const std::vector<TargetRun>& runs = tr.runs;
   const auto visit = [&](GasGroup& group, std::size_t r) {
     const TargetRun& run = runs[r];
-    if (run.end - run.begin == 1) return body(tree, run.begin);
+    if (run.end - run.begin == 1) return body(tree, std::size_t(tr.seq[run.begin]));
     if (pairs) group.gather_pairs(run.centre, run.extent, run.hmax);
     else group.gather_spheres(run.centre, run.extent, kGroupReach * run.hmax);
-    for (std::size_t m = run.begin; m < run.end; ++m) body(group, m);
+    for (std::size_t m = run.begin; m < run.end; ++m) body(group, std::size_t(tr.seq[m]));
   };
   if (threads) {
     parallel_for(runs.size(), [&] { return GasGroup(tree); }, visit);

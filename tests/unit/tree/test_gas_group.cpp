@@ -103,6 +103,35 @@ void check_grouped_equals_tree(double box) {
 TEST(GasGroup, GroupedQueriesEqualTreeQueriesOpenBox) { check_grouped_equals_tree(0.0); }
 TEST(GasGroup, GroupedQueriesEqualTreeQueriesPeriodicBox) { check_grouped_equals_tree(1.0); }
 
+// Between synchronisation points the store drifts out of curve order (in a
+// collapse it is soon shuffled): the runs follow the tree's curve, not the
+// store, so the groups still serve most targets, each exactly once.
+TEST(GasGroup, TargetsOutOfCurveOrderStillShareGroups) {
+  const Gas sorted = make_gas(4000, 0.0, 11);
+  std::vector<std::size_t> perm(sorted.pos.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+  std::shuffle(perm.begin(), perm.end(), std::mt19937_64(12));
+  Gas gas;
+  for (const std::size_t k : perm) {
+    gas.pos.push_back(sorted.pos[k]);
+    gas.h.push_back(sorted.h[k]);
+  }
+  Tree t;
+  t.build(TreeInput{gas.pos, {}, {}, gas.pos.size(), gas.h}, {16, 0.0, false});
+  std::vector<std::size_t> targets;
+  for (std::size_t i = 0; i < gas.pos.size(); i += 2) targets.push_back(i);
+  std::vector<int> visits(gas.pos.size(), 0);
+  std::size_t served_by_groups = 0;
+  visit_targets(t, gas.pos, gas.h, targets, true, /*threads=*/false, [&](const auto& near, std::size_t k) {
+    const std::size_t i = targets[k];
+    ++visits[i];
+    if constexpr (std::is_same_v<std::decay_t<decltype(near)>, GasGroup>) ++served_by_groups;
+    ASSERT_EQ(pair_hits(near, gas.pos[i], gas.h[i]), pair_hits(t, gas.pos[i], gas.h[i])) << "target " << i;
+  });
+  for (const std::size_t i : targets) EXPECT_EQ(visits[i], 1) << "target " << i;
+  EXPECT_GT(served_by_groups, targets.size() / 2);
+}
+
 TEST(GasGroup, TargetsWithoutSmoothingLengthWalkTheTree) {
   const Gas gas = make_gas(500, 0.0, 9);
   std::vector<double> h = gas.h;
