@@ -86,12 +86,33 @@ void Tree::build(const TreeInput& in, const TreeOptions& opt) {
   nodes_.clear();
   nodes_.reserve(n / static_cast<std::size_t>(opt.bucket) * 2 + 16);
   if (n > 0) build_node(0, static_cast<std::uint32_t>(n), 0, opt.bucket);
+  if (nodes_.size() >= SearchNode::kLeaf)
+    throw Error("tree build: " + std::to_string(nodes_.size()) + " nodes exceed the 31-bit search index range");
   cell_side_.resize(nodes_.size());
   for (std::size_t k = 0; k < nodes_.size(); ++k) cell_side_[k] = nodes_[k].side;
   quad_.clear();
   if (opt.quadrupole) compute_quadrupoles();
   keys_.clear();
   keys_.shrink_to_fit();
+  index_search_nodes();
+}
+
+void Tree::index_search_nodes() {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  search_.resize(nodes_.size());
+  search_count_.resize(nodes_.size());
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    const Node& nd = nodes_[n];
+    SearchNode& s = search_[n];
+    for (int k = 0; k < 3; ++k) {
+      s.mid[k] = nd.n_gas ? 0.5 * (nd.gas_lo[k] + nd.gas_hi[k]) : 0.0;
+      s.half[k] = nd.n_gas ? 0.5 * (nd.gas_hi[k] - nd.gas_lo[k]) : -inf;
+    }
+    s.hmax = nd.hmax;
+    s.next = nd.next | (nd.leaf ? SearchNode::kLeaf : 0u);
+    s.first = nd.first;
+    search_count_[n] = nd.count;
+  }
 }
 
 std::uint32_t Tree::build_node(std::uint32_t first, std::uint32_t count, int level, int bucket) {
@@ -239,6 +260,7 @@ void Tree::update_hmax(std::span<const double> h) {
         m = std::max(m, nodes_[c].hmax);
     }
     nd.hmax = m;
+    search_[n].hmax = m;
   }
 }
 
@@ -295,6 +317,7 @@ void Tree::refit(std::span<const Vec3> pos, std::span<const double> h) {
     nd.side = 2.0 * half;
   }
   if (!quad_.empty()) compute_quadrupoles();
+  index_search_nodes();
 }
 
 void Tree::save(ArchiveWriter& a, const std::string& p) const { each_state(*this, ArchiveSave{a, p}); }
@@ -304,6 +327,7 @@ void Tree::load(const ArchiveReader& a, const std::string& p) {
   half_box_ = 0.5 * box_;
   if (cell_side_.size() != nodes_.size() || order_.size() != pos_.size())
     throw a.error(p + ": inconsistent tree arrays");
+  index_search_nodes();
 }
 
 }  // namespace mpsph::tree

@@ -66,6 +66,21 @@ struct Node {
   bool leaf = false;
 };
 
+// What the SPH searches read of a node, one cache line each (the full Node is
+// 160 bytes over three lines, most of it the gravity walk's): the gas box as
+// centre and half-widths (the same expressions the box test evaluated from
+// gas_lo/gas_hi, so the pruning is unchanged), hmax, the pre-order skip and
+// the leaf's first particle. A node without gas has half-widths -inf and is
+// always pruned.
+struct alignas(64) SearchNode {
+  double mid[3];
+  double half[3];
+  double hmax;
+  std::uint32_t next;   // pre-order index after this subtree; top bit: leaf
+  std::uint32_t first;  // range into order() (leaves; the count is in search_count_)
+  static constexpr std::uint32_t kLeaf = 0x80000000u;
+};
+
 // Traceless quadrupole about the node's centre of mass,
 // Q_ab = sum m (3 x_a x_b - |x|^2 delta_ab), stored xx, yy, zz, xy, xz, yz.
 using Quadrupole = std::array<double, 6>;
@@ -177,15 +192,16 @@ class Tree {
     return d;
   }
   // Squared distance from x to the gas bounding box of a node.
-  double gas_box_dist2(const Node& nd, const Vec3& x) const {
+  double gas_box_dist2(const SearchNode& nd, const Vec3& x) const {
     double d2 = 0.0;
     for (int k = 0; k < 3; ++k) {
-      const double c = wrap(0.5 * (nd.gas_lo[k] + nd.gas_hi[k]) - x[k]);
-      const double e = std::abs(c) - 0.5 * (nd.gas_hi[k] - nd.gas_lo[k]);
+      const double e = std::abs(wrap(nd.mid[k] - x[k])) - nd.half[k];
       if (e > 0.0) d2 += e * e;
     }
     return d2;
   }
+  // search_ from nodes_ (after every build, refit, update_hmax and load).
+  void index_search_nodes();
   // visit(k) for every gas particle k (curve position) in every leaf whose gas
   // box is nearer to x than sqrt(node_r2(node)); the callers apply the exact test.
   template <class NodeR2, class Visit>
@@ -212,6 +228,8 @@ class Tree {
   double box_ = 0.0, half_box_ = 0.0;
   std::size_t n_gas_ = 0;
   std::vector<Node> nodes_;
+  std::vector<SearchNode> search_;          // nodes_' search fields, same indices
+  std::vector<std::uint32_t> search_count_;  // nodes_[n].count
   std::vector<double> cell_side_;      // per node: the cell side at build
   std::vector<Vec3> ext_lo_, ext_hi_;  // refit scratch: bounding box of all particles per node
   std::vector<Quadrupole> quad_;
@@ -223,29 +241,30 @@ class Tree {
 
 template <class NodeR2, class Visit>
 void Tree::walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const {
-  const std::uint32_t nn = static_cast<std::uint32_t>(nodes_.size());
+  const std::uint32_t nn = static_cast<std::uint32_t>(search_.size());
   std::uint32_t n = 0;
   while (n < nn) {
-    const Node& nd = nodes_[n];
-    if (nd.n_gas == 0 || gas_box_dist2(nd, x) >= node_r2(nd)) {
-      n = nd.next;
+    const SearchNode& nd = search_[n];
+    const std::uint32_t next = nd.next & ~SearchNode::kLeaf;
+    if (gas_box_dist2(nd, x) >= node_r2(nd)) {
+      n = next;
       continue;
     }
-    if (!nd.leaf) {
+    if (!(nd.next & SearchNode::kLeaf)) {
       ++n;
       continue;
     }
-    const std::uint32_t end = nd.first + nd.count;
+    const std::uint32_t end = nd.first + search_count_[n];
     for (std::uint32_t k = nd.first; k < end; ++k)
       if (order_[k] < n_gas_) visit(k);
-    n = nd.next;
+    n = next;
   }
 }
 
 template <class F>
 void Tree::for_each_in_sphere(const Vec3& x, double r, F&& f) const {
   const double r2 = r * r;
-  walk_gas_leaves(x, [r2](const Node&) { return r2; }, [&](std::uint32_t k) {
+  walk_gas_leaves(x, [r2](const SearchNode&) { return r2; }, [&](std::uint32_t k) {
     const Vec3 dx{wrap(pos_[k][0] - x[0]), wrap(pos_[k][1] - x[1]), wrap(pos_[k][2] - x[2])};
     const double d2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
     if (d2 < r2) f(static_cast<std::size_t>(order_[k]), dx, d2);
@@ -257,7 +276,7 @@ void Tree::for_each_pair_candidate(const Vec3& x, double h, F&& f) const {
   const double h2 = h * h;
   walk_gas_leaves(
       x,
-      [h](const Node& nd) {
+      [h](const SearchNode& nd) {
         const double m = std::max(h, nd.hmax);
         return m * m;
       },
@@ -273,7 +292,7 @@ void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, Sink&&
   const auto reach = [&](double h) { return scatter ? std::max(r, h + pad) : r; };
   walk_gas_leaves(
       c,
-      [&](const Node& nd) {
+      [&](const SearchNode& nd) {
         const double m = reach(nd.hmax);
         return m * m;
       },
