@@ -18,17 +18,18 @@ sph::DensityReport hydro_density(ParticleStore& store, const tree::Tree& tree, c
 }
 
 sph::ForceReport hydro_forces(ParticleStore& store, const tree::Tree& tree, const sph::Params& p,
-                              std::span<const std::size_t> active, std::span<const double> dt_gas,
+                              std::span<const std::size_t> active, sph::StepLengths dt_gas,
                               const sph::DecouplingParams& dec, double box_size, sph::PairLists* pairs_out) {
   if (!dec.on) return sph::compute_forces(store, tree, p, active, dt_gas, sph::NoExclusion{}, pairs_out);
   return sph::compute_forces(store, tree, p, active, dt_gas, sph::make_decoupling(store, dec, box_size), pairs_out);
 }
 
 sph::LimiterResult hydro_limiter(ParticleStore& store, const tree::Tree& tree, std::span<const std::size_t> active,
-                                 std::span<double> dt_gas, const sph::DecouplingParams& dec, double box_size,
-                                 const sph::PairLists* pairs) {
-  if (!dec.on) return sph::limit_timesteps(store, tree, active, dt_gas, 4.0, sph::NoExclusion{}, pairs);
-  return sph::limit_timesteps(store, tree, active, dt_gas, 4.0, sph::make_decoupling(store, dec, box_size), pairs);
+                                 sph::StepLengths dt_gas, const sph::DecouplingParams& dec, double box_size,
+                                 const sph::PairLists* pairs, sph::LimiterScratch* scratch) {
+  if (!dec.on) return sph::limit_timesteps(store, tree, active, dt_gas, 4.0, sph::NoExclusion{}, pairs, scratch);
+  return sph::limit_timesteps(store, tree, active, dt_gas, 4.0, sph::make_decoupling(store, dec, box_size), pairs,
+                              scratch);
 }
 
 }  // namespace mpsph::sim

@@ -133,7 +133,6 @@ void Simulation::on_store_changed() {
   }
   if (hydro_on_) {
     all_gas_ = sph::all_gas(store_);
-    dt_gas_.assign(store_.n_gas(), 0.0);
   }
   for (const auto& m : modules_) m->on_store_changed(store_);
   born_first_ = store_.size();  // (stars born this step are marked again by form_stars)

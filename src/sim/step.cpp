@@ -428,12 +428,8 @@ void Simulation::compute_hydro_forces() {
   auto& acc = s.get<Vec3>("Acceleration");
   if (hydro_on_ && !ws_active_gas().empty()) {
     const auto timer = timed(Area::sph_force);
-    const auto& bin = s.get<std::uint8_t>("TimeBin");
-    dt_gas_.resize(s.n_gas());
-    for (std::size_t i = 0; i < s.n_gas(); ++i)
-      dt_gas_[i] = started_ && steps_ > 0 ? seg_.interval(0, time::bin_ticks(bin[i])) : 0.0;
     decoupling_unbalanced_ +=
-        hydro_forces(s, gas_tree_, sph_, ws_active_gas(), dt_gas_, decoupling_, box_size_,
+        hydro_forces(s, gas_tree_, sph_, ws_active_gas(), gas_steps(s, started_ && steps_ > 0), decoupling_, box_size_,
                      limiter_on_ ? &force_pairs_ : nullptr)
             .unbalanced_energy;
   }
@@ -519,6 +515,14 @@ void Simulation::new_timesteps() {
   }
 }
 
+// The current step of every gas particle of `s`, read from its time bin
+// (0 for all when `started` is false: no limiter before the first step).
+sph::StepLengths Simulation::gas_steps(const ParticleStore& s, bool started) {
+  for (int b = 0; b < int(bin_steps_.size()); ++b)
+    bin_steps_[b] = started && b <= time::kMaxBin ? seg_.interval(0, time::bin_ticks(b)) : 0.0;
+  return {std::span<const std::uint8_t>(s.get<std::uint8_t>("TimeBin")).first(s.n_gas()), bin_steps_};
+}
+
 // Saitoh & Makino (2009): an active gas particle's step is at most 4x its
 // neighbours' smallest, and inactive neighbours with steps more than 4x
 // longer than an active particle's are woken: their step is cut short at the
@@ -530,14 +534,11 @@ void Simulation::apply_timestep_limiter() {
   // (multi-rank: the replica learns the new steps of every rank's active gas)
   if (distributed_) share_new_steps();
   ParticleStore& s = ws();
-  const auto& wbin = s.get<std::uint8_t>("TimeBin");
-  dt_gas_.resize(s.n_gas());
-  for (std::size_t i = 0; i < s.n_gas(); ++i) dt_gas_[i] = seg_.interval(0, time::bin_ticks(wbin[i]));
-  sph::LimiterResult lim =
-      hydro_limiter(s, gas_tree_, ws_active_gas(), dt_gas_, decoupling_, box_size_, &force_pairs_);
+  sph::LimiterResult lim = hydro_limiter(s, gas_tree_, ws_active_gas(), gas_steps(s, true), decoupling_, box_size_,
+                                         &force_pairs_, &limiter_scratch_);
   for (std::size_t k = 0; k < active_gas_.size(); ++k) {
     const std::size_t i = active_gas_[k];
-    const int b = time::bin_for_timestep(dt_gas_[ws_active_gas()[k]] * (1 + 1e-12), seg_);
+    const int b = time::bin_for_timestep(lim.dt[k] * (1 + 1e-12), seg_);
     (*bin_)[i] = std::uint8_t(std::min<int>((*bin_)[i], b));
   }
   // (multi-rank: every rank's wake-ups of this rank's particles)

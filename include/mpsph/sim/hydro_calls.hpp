@@ -25,14 +25,14 @@ sph::DensityReport hydro_density(ParticleStore& store, const tree::Tree& tree, c
                                  double box_size);
 
 sph::ForceReport hydro_forces(ParticleStore& store, const tree::Tree& tree, const sph::Params& p,
-                              std::span<const std::size_t> active, std::span<const double> dt_gas,
+                              std::span<const std::size_t> active, sph::StepLengths dt_gas,
                               const sph::DecouplingParams& dec, double box_size,
                               sph::PairLists* pairs_out = nullptr);
 
 // Saitoh & Makino limiter over the pairs that exchange forces (those of the
 // force loop, `pairs`, when they serve `active`).
 sph::LimiterResult hydro_limiter(ParticleStore& store, const tree::Tree& tree, std::span<const std::size_t> active,
-                                 std::span<double> dt_gas, const sph::DecouplingParams& dec, double box_size,
-                                 const sph::PairLists* pairs = nullptr);
+                                 sph::StepLengths dt_gas, const sph::DecouplingParams& dec, double box_size,
+                                 const sph::PairLists* pairs, sph::LimiterScratch* scratch);
 
 }  // namespace mpsph::sim

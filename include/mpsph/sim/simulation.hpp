@@ -211,6 +211,7 @@ class Simulation final : private RunAccess {
   // Local index of world (replica) index w if this rank owns it; w itself on one rank.
   std::optional<std::size_t> owned(std::size_t w) const;
   void apply_timestep_limiter();
+  sph::StepLengths gas_steps(const ParticleStore& s, bool started);
   void end_segment();
   // checkpoint.cpp: checkpoint and stop after a step when due
   void run_control(double step_wall);
@@ -366,7 +367,8 @@ class Simulation final : private RunAccess {
   std::vector<std::size_t> woken_now_;  // woken this step into a step that ends now (close_woken_steps)
   std::vector<int> woken_cap_;          // ... and the bin the limiter allows them
   std::vector<std::size_t> all_gas_;  // 0 .. n_gas-1, for the drift's pressure prediction
-  std::vector<double> dt_gas_;  // current step of every gas particle (viscosity limiter)
+  sph::StepLengths::BinTable bin_steps_{};  // step length of each time bin (the limiters' StepLengths)
+  sph::LimiterScratch limiter_scratch_;
   sph::PairLists force_pairs_;  // the force loop's pairs, for the limiter (sph/pair_lists.hpp)
   double eta_ = 0.025, dt_max_ = 0.01, dt_min_ = 0.0;
   bool limiter_on_ = true;

@@ -11,7 +11,7 @@
 // Inputs: Density, SmoothingLength, GradHFactor, Pressure, SoundSpeed,
 // BalsaraFactor of all gas (inactive ones as last computed / predicted),
 // and, for the viscosity limiter, each gas particle's current step length
-// dt_gas[j] (empty span: no limiter).
+// dt_gas[j] (step_lengths.hpp; empty: no limiter).
 // Outputs for active particles: HydroAcceleration, EntropyRate (dA/dt),
 // MaxSignalVelocity; with `pairs_out`, each target's neighbours for the
 // limiter (pair_lists.hpp).
@@ -31,6 +31,7 @@
 #include "mpsph/sph/neighbours.hpp"
 #include "mpsph/sph/pair_lists.hpp"
 #include "mpsph/sph/params.hpp"
+#include "mpsph/sph/step_lengths.hpp"
 
 namespace mpsph::sph {
 
@@ -53,7 +54,7 @@ inline double pressure_term(double f, double p, double rho) { return f * p / (rh
 
 template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
 ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Params& p,
-                           std::span<const std::size_t> active, std::span<const double> dt_gas,
+                           std::span<const std::size_t> active, StepLengths dt_gas,
                            const Excl& excl = {}, PairLists* pairs_out = nullptr) {
   const GasState g = bind_gas(store);
   const bool limiter = p.viscosity_limiter && !dt_gas.empty();

@@ -17,6 +17,7 @@
 #include "mpsph/sph/neighbours.hpp"
 #include "mpsph/sph/pair_lists.hpp"
 #include "mpsph/sph/params.hpp"
+#include "mpsph/sph/step_lengths.hpp"
 
 namespace mpsph::sph {
 
@@ -41,15 +42,27 @@ struct LimiterResult {
   // Per entry of `wake`: the step it must take, factor x the (limited) step
   // of the smallest-step active neighbour that woke it.
   std::vector<double> wake_dt;
+  std::vector<double> dt;      // per entry of `active`: its step, capped
   std::size_t n_limited = 0;  // active particles whose step was reduced
+};
+
+// Flags the limiter keeps per gas particle, held between calls so that a
+// call costs O(active + woken) rather than O(N_gas): every entry is back to
+// zero when a call returns (resized, and so O(N_gas), only when the gas count
+// changes).
+struct LimiterScratch {
+  std::vector<std::uint8_t> is_active;
+  std::vector<double> woken;  // 0: not woken; else the step to take
+  std::vector<std::size_t> touched;
 };
 
 // dt_gas[j]: step of every gas particle; for active ones the newly chosen
 // step (already rounded to the time-bin grid). Each active particle's step is
 // capped at factor x its neighbours' smallest step, reading neighbours' steps
 // as they were on entry (so the result does not depend on the order of
-// `active`). Steps on the power-of-two grid stay on the grid for factor = 4
-// (two bins). Then the wake list is built against the capped steps.
+// `active`); the capped step of active[k] is res.dt[k]. Steps on the
+// power-of-two grid stay on the grid for factor = 4 (two bins). Then the wake
+// list is built against the capped steps.
 // `pairs`: the force loop's pairs (pair_lists.hpp); used when they serve
 // `active`, which spares the search and gives the same neighbours.
 // With decoupling, pairs that either partner ignores exchange no force, so
@@ -58,19 +71,25 @@ struct LimiterResult {
 // hold every particle in it to 4x its step).
 template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
 LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::span<const std::size_t> active,
-                              std::span<double> dt_gas, double factor = 4.0, const Excl& excluded = {},
-                              const PairLists* pairs = nullptr) {
+                              StepLengths dt_gas, double factor = 4.0, const Excl& excluded = {},
+                              const PairLists* pairs = nullptr, LimiterScratch* scratch = nullptr) {
   const GasState g = bind_gas(store);
   if (dt_gas.size() != g.n) throw Error("SPH limiter: step-length array does not match the gas count");
-  const std::vector<double> dt_in(dt_gas.begin(), dt_gas.end());
-  std::vector<std::uint8_t> is_active(g.n, 0);
-  for (const std::size_t i : active) {
+  for (const std::size_t i : active)
     if (i >= g.n) throw Error("SPH limiter: active index " + std::to_string(i) + " is not a gas particle");
-    is_active[i] = 1;
+  LimiterScratch local;
+  LimiterScratch& w = scratch ? *scratch : local;
+  if (w.is_active.size() != g.n) {
+    w.is_active.assign(g.n, 0);
+    w.woken.assign(g.n, 0.0);
   }
+  std::vector<std::uint8_t>& is_active = w.is_active;
+  std::vector<double>& woken = w.woken;
+  for (const std::size_t i : active) is_active[i] = 1;
   LimiterResult res;
   res.min_neighbour_dt.assign(active.size(), std::numeric_limits<double>::infinity());
-  std::vector<double> woken(g.n, 0.0);  // 0: not woken; else the step to take
+  res.dt.resize(active.size());
+  for (std::size_t k = 0; k < active.size(); ++k) res.dt[k] = dt_gas[active[k]];
 
   // The first sweep runs on several threads (each target writes its own
   // entries); the wake-ups, which write to neighbours, follow in target order.
@@ -97,40 +116,55 @@ LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::s
   std::atomic<std::size_t> n_limited{0};
   std::vector<std::uint8_t> may_wake(active.size(), 0);
   const auto first_sweep = [&](const auto& near, const std::size_t k) {
-    const std::size_t i = active[k];
     double dt_min = std::numeric_limits<double>::infinity();
     double max_inactive = 0.0;
     for_each_neighbour(near, k, [&](std::size_t j) {
-      dt_min = std::min(dt_min, dt_in[j]);
-      if (!is_active[j]) max_inactive = std::max(max_inactive, dt_in[j]);
+      dt_min = std::min(dt_min, dt_gas[j]);
+      if (!is_active[j]) max_inactive = std::max(max_inactive, dt_gas[j]);
     });
     res.min_neighbour_dt[k] = dt_min;
-    if (dt_gas[i] > factor * dt_min) {
-      dt_gas[i] = factor * dt_min;
+    if (res.dt[k] > factor * dt_min) {
+      res.dt[k] = factor * dt_min;
       ++n_limited;
     }
     // A second sweep only when some inactive neighbour's step is long
     // enough to need waking (rare), known from the first sweep.
-    may_wake[k] = max_inactive > factor * dt_gas[i];
+    may_wake[k] = max_inactive > factor * res.dt[k];
   };
   if (listed)
     parallel_for(active.size(), [] { return 0; }, [&](int, std::size_t k) { first_sweep(finder, k); });
   else
     visit_gas_targets(finder, g, active, true, /*threads=*/true, first_sweep);
   res.n_limited = n_limited;
+  w.touched.clear();
   for (std::size_t k = 0; k < active.size(); ++k) {
     if (!may_wake[k]) continue;
-    const double wake_above = factor * dt_gas[active[k]];
+    const double wake_above = factor * res.dt[k];
     for_each_neighbour(finder, k, [&](std::size_t j) {
-      if (!is_active[j] && dt_in[j] > wake_above)
-        woken[j] = woken[j] > 0.0 ? std::min(woken[j], wake_above) : wake_above;
+      if (is_active[j] || !(dt_gas[j] > wake_above)) return;
+      if (woken[j] == 0.0) w.touched.push_back(j);
+      woken[j] = woken[j] > 0.0 ? std::min(woken[j], wake_above) : wake_above;
     });
   }
-  for (std::size_t j = 0; j < g.n; ++j)
-    if (woken[j] > 0.0) {
-      res.wake.push_back(j);
-      res.wake_dt.push_back(woken[j]);
-    }
+  std::sort(w.touched.begin(), w.touched.end());
+  for (const std::size_t j : w.touched) {
+    if (!(woken[j] > 0.0)) continue;
+    res.wake.push_back(j);
+    res.wake_dt.push_back(woken[j]);
+    woken[j] = 0.0;
+  }
+  for (const std::size_t i : active) is_active[i] = 0;
+  return res;
+}
+
+// The same with one step per gas particle, capped in place (tests).
+template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
+LimiterResult limit_timesteps(ParticleStore& store, const Finder& finder, std::span<const std::size_t> active,
+                              std::span<double> dt_gas, double factor = 4.0, const Excl& excluded = {},
+                              const PairLists* pairs = nullptr) {
+  LimiterResult res = limit_timesteps(store, finder, active, StepLengths(std::span<const double>(dt_gas)), factor,
+                                      excluded, pairs);
+  for (std::size_t k = 0; k < active.size(); ++k) dt_gas[active[k]] = res.dt[k];
   return res;
 }
 

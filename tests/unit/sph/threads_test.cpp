@@ -64,7 +64,7 @@ Outcome run(int threads, std::size_t stride) {
   std::vector<double> dt(g.n);
   for (std::size_t i = 0; i < g.n; ++i) dt[i] = 0.001 * double(1 << (i % 5));
   o.forces = compute_forces(s, t, p, active, dt);
-  o.limiter = limit_timesteps(s, t, active, dt);
+  o.limiter = limit_timesteps(s, t, active, std::span<double>(dt));
   o.rho = s.get<double>(field::density);
   o.h = hs;
   o.f = s.get<double>(field::grad_h);

@@ -190,3 +190,52 @@ TEST(SphTimestep, LimiterOnTheForceLoopsPairsEqualsItsOwnSearch) {
     EXPECT_FALSE(lists.serve(others));
   }
 }
+
+// Issue 19 item 3: in a run the limiter reads each gas particle's step from
+// its time bin and keeps its per-particle flags between calls, so a call
+// costs O(active + woken). The result equals the per-particle-array form,
+// the flags are all clear again after each call (else the next call would
+// see stale active or woken particles), and a change of the gas count
+// resizes them.
+TEST(SphTimestep, LimiterFromTimeBinsWithKeptScratchEqualsPerParticleSteps) {
+  ParticleStore s;
+  sph::testing::fill_random(s, 1200, 1.0, 1.0, 0.2, 17);
+  Params p;
+  sph::testing::run_all_active(s, p, 1.0, 1.0);
+  const GasState g = bind_gas(s);
+  BruteForceFinder f(s.pos(), s.n_gas(), s.get<double>(field::hsml), 1.0);
+  StepLengths::BinTable length_of_bin{};
+  for (int b = 0; b <= 8; ++b) length_of_bin[b] = 1e-3 * double(1 << b);
+  std::vector<std::uint8_t> bins(g.n);
+  for (std::size_t i = 0; i < g.n; ++i) bins[i] = std::uint8_t((i * 7) % 9);
+  std::vector<double> per_particle(g.n);
+  for (std::size_t i = 0; i < g.n; ++i) per_particle[i] = length_of_bin[bins[i]];
+  LimiterScratch kept;
+  for (int call = 0; call < 3; ++call) {
+    std::vector<std::size_t> active;
+    for (std::size_t i = std::size_t(call); i < g.n; i += 3 + std::size_t(call)) active.push_back(i);
+    std::vector<double> dt = per_particle;
+    const LimiterResult ref = limit_timesteps(s, f, active, std::span<double>(dt));
+    const LimiterResult res = limit_timesteps(s, f, active, StepLengths(bins, length_of_bin), 4.0, NoExclusion{},
+                                              nullptr, &kept);
+    ASSERT_GT(ref.n_limited, 0u) << call;
+    ASSERT_FALSE(ref.wake.empty()) << call;
+    for (std::size_t k = 0; k < active.size(); ++k) EXPECT_EQ(res.dt[k], dt[active[k]]) << call << " " << k;
+    EXPECT_EQ(res.n_limited, ref.n_limited) << call;
+    EXPECT_EQ(res.min_neighbour_dt, ref.min_neighbour_dt) << call;
+    EXPECT_EQ(res.wake, ref.wake) << call;
+    EXPECT_EQ(res.wake_dt, ref.wake_dt) << call;
+    EXPECT_TRUE(std::all_of(kept.is_active.begin(), kept.is_active.end(), [](auto v) { return v == 0; })) << call;
+    EXPECT_TRUE(std::all_of(kept.woken.begin(), kept.woken.end(), [](double v) { return v == 0.0; })) << call;
+  }
+  EXPECT_EQ(kept.is_active.size(), g.n);
+  // Fewer gas particles (stars formed): the scratch follows the count.
+  ParticleStore fewer;
+  sph::testing::fill_random(fewer, 900, 1.0, 1.0, 0.2, 18);
+  sph::testing::run_all_active(fewer, p, 1.0, 1.0);
+  BruteForceFinder f2(fewer.pos(), fewer.n_gas(), fewer.get<double>(field::hsml), 1.0);
+  const std::vector<double> one(fewer.n_gas(), 1e-3);
+  const std::vector<std::size_t> first{0};
+  limit_timesteps(fewer, f2, first, StepLengths(one), 4.0, NoExclusion{}, nullptr, &kept);
+  EXPECT_EQ(kept.is_active.size(), fewer.n_gas());
+}
