@@ -9,7 +9,8 @@
 // groups sharing one tree walk (tree::visit_targets, what the code uses) and
 // one tree walk per target; the two must give bit-identical results.
 //
-// usage: bench_sph [--n 4096] [--tile 4] [--reps 3] [--ngb 32] [--mach 0.1]
+// usage: bench_sph [--n 4096] [--tile 4] [--reps 3] [--ngb 32] [--mach 0.1] [--compare 1]
+// --compare 0 times the grouped searches alone (for a profile of the code's path).
 // Default: a 4096-particle glass tiled 4^3 = 262144 particles (64^3).
 
 #include <algorithm>
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
   go.tile = static_cast<std::size_t>(std::atof(arg(argc, argv, "--tile", "4").c_str()));
   const int reps = std::atoi(arg(argc, argv, "--reps", "3").c_str());
   const double mach = std::atof(arg(argc, argv, "--mach", "0.1").c_str());
+  const bool compare = std::atoi(arg(argc, argv, "--compare", "1").c_str()) != 0;
   sph::Params p;
   p.des_num_ngb = std::atof(arg(argc, argv, "--ngb", "32").c_str());
 
@@ -128,10 +130,22 @@ int main(int argc, char** argv) {
     run(tree, grouped);
     rho_a.assign(g.rho, g.rho + n);
     acc_a.assign(g.acc, g.acc + n);
+    if (!compare) continue;
     reset();
     run(OneWalkPerTarget{tree}, single);
     rho_b.assign(g.rho, g.rho + n);
     acc_b.assign(g.acc, g.acc + n);
+  }
+  const double updates = static_cast<double>(n) * reps;
+  const auto report = [&](const char* name, const Timing& tm) {
+    std::printf("%s per particle update (CPU us): tree %.3f  density %.3f  thermo %.3f  force %.3f  | "
+                "density+force %.3f  (%.3g updates/s)\n",
+                name, 1e6 * tm.tree / updates, 1e6 * tm.dens / updates, 1e6 * tm.thermo / updates,
+                1e6 * tm.force / updates, 1e6 * tm.hydro() / updates, updates / tm.hydro());
+  };
+  if (!compare) {
+    report("grouped targets   ", grouped);
+    return 0;
   }
   const bool identical = rho_a == rho_b && acc_a == acc_b;
   // Largest difference relative to the field's scale (FMA contraction may
@@ -148,15 +162,11 @@ int main(int argc, char** argv) {
   drho /= rho_scale;
   dacc /= acc_scale;
 
-  const double updates = static_cast<double>(n) * reps;
   std::printf("N %zu  reps %d  DesNumNgb %g  mean pair neighbours (r < max(H_i,H_j)) %.1f  density passes/particle %.2f\n",
               n, reps, p.des_num_ngb, static_cast<double>(grouped.pairs) / updates,
               static_cast<double>(grouped.passes) / updates);
-  for (const auto& [name, tm] : {std::pair{"grouped targets   ", grouped}, std::pair{"one walk / target ", single}})
-    std::printf("%s per particle update (CPU us): tree %.3f  density %.3f  thermo %.3f  force %.3f  | "
-                "density+force %.3f  (%.3g updates/s)\n",
-                name, 1e6 * tm.tree / updates, 1e6 * tm.dens / updates, 1e6 * tm.thermo / updates,
-                1e6 * tm.force / updates, 1e6 * tm.hydro() / updates, updates / tm.hydro());
+  report("grouped targets   ", grouped);
+  report("one walk / target ", single);
   std::printf("speed-up of grouping: density %.2fx  force %.2fx  density+force %.2fx\n",
               single.dens / grouped.dens, single.force / grouped.force, single.hydro() / grouped.hydro());
   std::printf("grouped vs one walk per target: bit-identical %s, max |d rho| / max rho %.1e, "
