@@ -51,33 +51,44 @@ std::array<std::uint32_t, 3> cell_coords(const Vec3& x, const BoundingCube& cube
   return c;
 }
 
+namespace {
+// The bits of v (up to 21) spread to every third bit: bit b goes to bit 3b.
+std::uint64_t spread_by_three(std::uint64_t v) {
+  v &= 0x1fffffULL;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+}  // namespace
+
 // Skilling (2004, AIP Conf. Proc. 707, 381): the Hilbert index in "transposed"
 // form is obtained from the axes by undoing the curve's rotations/reflections
-// from the most significant bit down, then Gray-encoding.
+// from the most significant bit down, then Gray-encoding. Written without
+// data-dependent branches (each step's choice is a mask), since a branch on
+// a coordinate bit is a coin toss for the predictor: the tree builds compute
+// a key for every particle (docs/performance.md).
 PHKey peano_hilbert_key(std::array<std::uint32_t, 3> x, int bits) {
   const std::uint32_t top = 1u << (bits - 1);
   for (std::uint32_t q = top; q > 1; q >>= 1) {
     const std::uint32_t p = q - 1;
     for (int i = 0; i < 3; ++i) {
-      if (x[i] & q) {
-        x[0] ^= p;
-      } else {
-        const std::uint32_t t = (x[0] ^ x[i]) & p;
-        x[0] ^= t;
-        x[i] ^= t;
-      }
+      // bit set: invert the low bits of x[0]; else exchange them with x[i]'s
+      const std::uint32_t set = 0u - ((x[i] & q) != 0u);
+      const std::uint32_t t = (x[0] ^ x[i]) & p & ~set;
+      x[0] ^= (p & set) | t;
+      if (i != 0) x[i] ^= t;
     }
   }
   x[1] ^= x[0];
   x[2] ^= x[1];
   std::uint32_t t = 0;
-  for (std::uint32_t q = top; q > 1; q >>= 1)
-    if (x[2] & q) t ^= q - 1;
+  for (std::uint32_t q = top; q > 1; q >>= 1) t ^= (q - 1) & (0u - ((x[2] & q) != 0u));
   for (auto& v : x) v ^= t;
-  PHKey key = 0;
-  for (int b = bits - 1; b >= 0; --b)
-    for (int i = 0; i < 3; ++i) key = (key << 1) | ((x[i] >> b) & 1u);
-  return key;
+  // interleave: bit b of x[0], x[1], x[2] becomes bit 3b + 2, 3b + 1, 3b of the key
+  return (spread_by_three(x[0]) << 2) | (spread_by_three(x[1]) << 1) | spread_by_three(x[2]);
 }
 
 std::array<std::uint32_t, 3> peano_hilbert_coords(PHKey key, int bits) {

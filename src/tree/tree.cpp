@@ -8,6 +8,7 @@
 
 #include "mpsph/core/archive.hpp"
 #include "mpsph/core/error.hpp"
+#include "mpsph/core/threads.hpp"
 
 namespace mpsph::tree {
 
@@ -60,9 +61,13 @@ void Tree::build(const TreeInput& in, const TreeOptions& opt) {
   half_box_ = 0.5 * box_;
   n_gas_ = in.n_gas;
 
+  // The keys on the threads, in chunks (each writes its own entries).
   std::vector<std::pair<domain::PHKey, std::uint32_t>> kv(n);
-  for (std::size_t i = 0; i < n; ++i)
-    kv[i] = {domain::peano_hilbert_key(domain::cell_coords(in.pos[i], cube_)), static_cast<std::uint32_t>(i)};
+  constexpr std::size_t kKeyChunk = 4096;
+  parallel_for((n + kKeyChunk - 1) / kKeyChunk, [] { return 0; }, [&](int, std::size_t c) {
+    for (std::size_t i = c * kKeyChunk; i < std::min(n, (c + 1) * kKeyChunk); ++i)
+      kv[i] = {domain::peano_hilbert_key(domain::cell_coords(in.pos[i], cube_)), static_cast<std::uint32_t>(i)};
+  });
   std::sort(kv.begin(), kv.end());
 
   order_.resize(n);
