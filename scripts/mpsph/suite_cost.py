@@ -12,8 +12,10 @@ each Table 1 column against the cost ratio. Writes <out>.md, <out>.csv,
 
 Where the numbers come from:
 - wall time: the "finished at ... s wall" line of the run's log (paper-suite
-  writes it to <RUN_DIR>.log; --log-suffix changes that); a resumed run's
-  line covers only its last process, and the table says "resumed";
+  writes it to <RUN_DIR>.log; --log-suffix changes that), the whole run's
+  when it was resumed (the line then names the time "since the resume" too);
+  builds before that was checkpointed wrote the last process's time only, and
+  such a run gets a note;
 - steps and particle updates: the totals line of timings.txt (`steps=`,
   `updates=`, counted over the whole run, resumes included);
 - smallest bin: the progress lines (every ProgressEvery steps, so a sample),
@@ -37,7 +39,7 @@ MAX_BIN = 28  # include/mpsph/time/timeline.hpp
 COLUMNS = ("mstar_over_mbar", "munbound_over_mbar", "fmet_hot", "fmet_stars")
 COLUMN_TITLES = {"mstar_over_mbar": "M_star/M_bar", "munbound_over_mbar": "M_unbound/M_bar",
                  "fmet_hot": "f_met^hot", "fmet_stars": "f_met^stars"}
-FINISHED = re.compile(r"finished at t = (\S+) after (\d+) steps, (\S+) s wall")
+FINISHED = re.compile(r"finished at t = (\S+) after (\d+) steps, (\S+) s wall( \(\S+ s since the resume\))?")
 BINS = re.compile(r"\bbins((?: \d+:\d+\*?)+)")
 
 
@@ -76,21 +78,21 @@ def timings_totals(path: Path) -> dict[str, str]:
 
 
 def read_log(path: Path) -> tuple[bool, bool, float | None, int | None]:
-    """(finished, resumed, wall seconds, smallest bin seen) from a run's stdout log."""
+    """(finished, resumed, wall seconds, whole run's wall?, smallest bin seen) from a run's stdout log."""
     if not path.is_file():
-        return False, False, None, None
-    finished, resumed, wall, low = False, False, None, None
+        return False, False, None, False, None
+    finished, resumed, wall, whole, low = False, False, None, False, None
     for line in path.read_text(errors="replace").splitlines():
         if line.startswith("resumed from"):
             resumed = True
         m = FINISHED.search(line)
         if m:
-            finished, wall = True, float(m.group(3))
+            finished, wall, whole = True, float(m.group(3)), not resumed or m.group(4) is not None
         m = BINS.search(line)
         if m:
             bins = [int(x.split(":")[0]) for x in m.group(1).split()]
             low = min(bins + ([low] if low is not None else []))
-    return finished, resumed, wall, low
+    return finished, resumed, wall, whole, low
 
 
 def measure(run_dir, *, t_gyr: float = 1.0, log_suffix: str = ".log") -> RunCost:
@@ -101,9 +103,11 @@ def measure(run_dir, *, t_gyr: float = 1.0, log_suffix: str = ".log") -> RunCost
     used = table1.read_used_values(run_dir / "parameters-usedvalues") \
         if (run_dir / "parameters-usedvalues").is_file() else {}
     counts = table1.read_info_counts(run_dir / "info.txt") if (run_dir / "info.txt").is_file() else {}
-    finished, resumed, wall, low = read_log(run_dir.with_name(run_dir.name + log_suffix))
+    finished, resumed, wall, whole, low = read_log(run_dir.with_name(run_dir.name + log_suffix))
     tot = timings_totals(run_dir / "timings.txt")
     notes = []
+    if wall is not None and not whole:
+        notes.append("wall time of the last process only (a build that did not checkpoint the run's wall time)")
     if wall is None and tot:
         areas = [float(v) for k, v in tot.items() if k not in ("steps", "updates", "gas_updates")]
         wall = sum(areas)

@@ -1,5 +1,7 @@
 #include "mpsph/core/timers.hpp"
 
+#include "mpsph/core/error.hpp"
+
 namespace mpsph {
 
 int Timers::area(const std::string& name) {
@@ -18,6 +20,13 @@ void Timers::end_step() {
     total_[i] += step_[i];
     step_[i] = 0.0;
   }
+}
+
+void Timers::restore_totals(const std::vector<double>& total) {
+  if (total.size() != total_.size())
+    throw Error("timer totals of " + std::to_string(total.size()) + " areas, this run has " +
+                std::to_string(total_.size()));
+  total_ = total;
 }
 
 double wall_seconds() {

@@ -90,6 +90,8 @@ void Simulation::write_checkpoint(const std::string& why) {
   a.put("run/ranks", comm_.size());
   a.put_string("run/parameters", parameter_text(params_));
   each_state(*this, ArchiveSave{a, "sim/"});
+  a.put("sim/run_wall", run_wall());
+  a.put_vector("sim/timer_totals", timers_.total());
   a.put_vector("sim/sync_times", sync_times_);
   a.put_vector("sim/is_snapshot_time", is_snapshot_time_);
   store_.save(a, "store/");
@@ -127,8 +129,8 @@ void Simulation::write_checkpoint(const std::string& why) {
   checkpoint_seconds_ = last_checkpoint_wall_ - t0;
   const double mb = comm_.sum(double(a.bytes())) / 1048576.0;
   char buf[160];
-  std::snprintf(buf, sizeof buf, " (%s; step %llu, t = %.6g; %.1f MB, %.2f s)", why.c_str(),
-                static_cast<unsigned long long>(steps_), time(), mb, checkpoint_seconds_);
+  std::snprintf(buf, sizeof buf, " (%s; step %llu, t = %.6g, run wall %.1f s; %.1f MB, %.2f s)", why.c_str(),
+                static_cast<unsigned long long>(steps_), time(), run_wall(), mb, checkpoint_seconds_);
   log::info("checkpoint " + path.filename().string() + (comm_.size() > 1 ? " and the other ranks'" : "") + buf);
 }
 
@@ -151,6 +153,10 @@ void Simulation::resume() {
   check_resumed_parameters(a);
 
   each_state(*this, ArchiveLoad{a, "sim/"});
+  // Cost counters go on too: the finished line and timings.txt's totals are
+  // the whole run's (the wall time of steps redone after the checkpoint is lost).
+  const double wall_before = a.get<double>("sim/run_wall");
+  timers_.restore_totals(a.get_vector<double>("sim/timer_totals"));
   // Segments up to the current one stay as they were (the current step's
   // ticks refer to it); later ones follow the parameters given now.
   auto times = a.get_vector<double>("sim/sync_times");
@@ -194,6 +200,7 @@ void Simulation::resume() {
   started_ = true;
   checkpoint_generation_ = generation;
   wall_start_ = last_checkpoint_wall_ = wall_seconds();
+  wall_before_resume_ = wall_before;
   progress_time0_ = time();
   info_log_.line("# resumed from " + a.path().filename().string() + " at step " + std::to_string(steps_) + ", t = " +
                  std::to_string(time()));

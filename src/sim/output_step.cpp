@@ -247,7 +247,7 @@ void Simulation::write_progress_line() {
   double dt_min = 1e300;
   for (std::size_t i : active_) dt_min = std::min(dt_min, dt_of(i));
   dt_min = comm_.min(dt_min);
-  const double wall = wall_seconds() - wall_start_;
+  const double wall = wall_seconds() - wall_start_;  // this process's
   // ETA from the rate since the previous progress line (the rate of a
   // collapse falls by orders of magnitude), or since this process started.
   const double t1 = sync_times_.back(), now = wall_seconds();
@@ -259,7 +259,7 @@ void Simulation::write_progress_line() {
   last_progress_time_ = time();
   char buf[256];
   std::snprintf(buf, sizeof buf, "step %" PRIu64 "  t = %.6g / %.6g  active %" PRIu64 "  dt = %.3g  wall %.1f s  ETA %.0f s  ",
-                steps_, time(), t1, comm_.sum(std::uint64_t(active_.size())), dt_min, wall, eta);
+                steps_, time(), t1, comm_.sum(std::uint64_t(active_.size())), dt_min, run_wall(), eta);
   std::string line = buf + global_bin_summary();
   // Where a run crawls, say who holds it back (one rank: the particle is here).
   const SmallestStep& sm = smallest_step_;

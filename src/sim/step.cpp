@@ -605,8 +605,10 @@ void Simulation::end_segment() {
     write_progress_line();
     write_timings_line();
     const std::uint64_t updates = comm_.sum(updates_), gas_updates = comm_.sum(gas_updates_);
+    const std::string resumed =
+        wall_before_resume_ > 0 ? " (" + std::to_string(wall_seconds() - wall_start_) + " s since the resume)" : "";
     log::info("finished at t = " + std::to_string(time()) + " after " + std::to_string(steps_) + " steps, " +
-              std::to_string(wall_seconds() - wall_start_) + " s wall, " + std::to_string(updates) +
+              std::to_string(run_wall()) + " s wall" + resumed + ", " + std::to_string(updates) +
               " particle updates (" + std::to_string(gas_updates) + " gas)");
     for (const auto& m : modules_)
       for (const std::string& w : m->final_report()) log::warn(w);

@@ -17,7 +17,8 @@ REPO = Path(__file__).resolve().parents[2]
 T_TABLE = 1.02247  # code time of 1.0 h^-1 Gyr
 
 
-def make_run(root, name, *, star_mass, wall, updates, bins_lines, finished=True, resumed=False, e_end=-99.0):
+def make_run(root, name, *, star_mass, wall, updates, bins_lines, finished=True, resumed=False, since=None,
+             e_end=-99.0):
     """A run folder: one snapshot at 1.0 h^-1 Gyr with gas mass 8 (cold, bound, metal-free)
     and stars of the given mass (Z = 1/64, bound); timings, log, energy, parameters."""
     d = root / name
@@ -45,7 +46,8 @@ def make_run(root, name, *, star_mass, wall, updates, bins_lines, finished=True,
     log = ["mpsph: run"] + (["resumed from restart.3.0 at step 40"] if resumed else [])
     log += [f"step {k}  t = 0.1 / 1.02  active 5  dt = 1e-4  wall 1 s  ETA 1 s  bins {b}" for k, b in enumerate(bins_lines)]
     if finished:
-        log.append(f"finished at t = 1.022470 after 100 steps, {wall:f} s wall, {updates} particle updates (1 gas)")
+        resume = "" if since is None else f" ({since:f} s since the resume)"
+        log.append(f"finished at t = 1.022470 after 100 steps, {wall:f} s wall{resume}, {updates} particle updates (1 gas)")
     d.with_name(name + ".log").write_text("\n".join(log) + "\n")
     return d
 
@@ -55,7 +57,7 @@ def suite(tmp_path):
     lo = make_run(tmp_path, "F12-0.5", star_mass=8.0, wall=50.0, updates=5000,
                   bins_lines=["25:10 24:3 21:1", "25:5 19:2* 23:1"])
     hi = make_run(tmp_path, "F12-0.5-H", star_mass=24.0, wall=200.0, updates=40000,
-                  bins_lines=["25:7 22:1"], resumed=True, e_end=-98.0)
+                  bins_lines=["25:7 22:1"], resumed=True, since=70.0, e_end=-98.0)
     return lo, hi
 
 
@@ -70,6 +72,14 @@ def test_each_run_gives_its_cost_bins_energy_and_table_columns(suite):
     hi = suite_cost.measure(suite[1])
     assert hi.resumed and hi.min_bin == 22 and hi.drift == pytest.approx(0.02)
     assert hi.table["mstar_over_mbar"] == pytest.approx(0.75, rel=1e-6)     # 24 / 32
+    assert hi.wall_s == 200.0 and not any("last process" in n for n in hi.notes)
+
+
+def test_a_resumed_run_of_a_build_without_the_whole_wall_time_gets_a_note(tmp_path):
+    old = make_run(tmp_path, "F9-0.5-H", star_mass=8.0, wall=60.0, updates=900, bins_lines=["25:7"], resumed=True)
+    r = suite_cost.measure(old)
+    assert r.resumed and r.wall_s == 60.0
+    assert any("wall time of the last process only" in n for n in r.notes)
 
 
 def test_pairs_give_the_change_of_each_column_against_the_cost_ratio(suite):

@@ -79,6 +79,24 @@ interrupted() {
   same full part
   # Nothing of the interrupted segments is duplicated in the logs.
   [ "$(grep -vc '^#' full/timings.txt)" -eq "$(grep -vc '^#' part/timings.txt)" ]
+  run_costs_cover_resumes part part3.log
+}
+
+# run_costs_cover_resumes OUT LOG: after resumes, timings.txt's totals line is
+# the sum of all its step lines (not of the last process's alone), and the
+# finished line's wall time, the whole run's, is at least those areas' sum.
+run_costs_cover_resumes() {
+  local wall
+  wall=$(sed -n 's/.*finished at t = .* steps, \([0-9.]*\) s wall (\([0-9.]*\) s since the resume).*/\1 \2/p' "$2")
+  [ -n "$wall" ] || { grep finished "$2"; echo "no finished line with the time since the resume"; return 1; }
+  awk -v wall="${wall% *}" -v since="${wall#* }" '
+    !/^#/ { for (k = 3; k <= NF; k++) lines += $k; next }
+    /^# cumulative:/ { for (k = 3; k <= NF; k++) { split($k, kv, "="); if (kv[1] !~ /^(steps|updates|gas_updates)$/) total += kv[2] } }
+    END {
+      printf "areas: step lines %.4f s, totals %.4f s; wall %.4f s, %.4f s since the last resume\n", lines, total, wall, since
+      if (!(total > 0) || (lines - total)^2 > (0.01 * total + 0.005)^2) { print "totals are not the step lines sum"; exit 1 }
+      if (!(wall + 0.005 >= total && wall > since)) { print "the wall time does not cover the whole run"; exit 1 }
+    }' "$1/timings.txt"
 }
 
 case $case_name in

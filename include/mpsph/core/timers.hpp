@@ -16,6 +16,8 @@ class Timers {
   const std::vector<double>& step() const { return step_; }
   const std::vector<double>& total() const { return total_; }
   void end_step();  // step -> total, step reset
+  // Totals of an earlier process of the same run (a resume): same areas, same order.
+  void restore_totals(const std::vector<double>& total);
 
  private:
   std::vector<std::string> names_;

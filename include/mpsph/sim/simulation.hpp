@@ -380,7 +380,11 @@ class Simulation final : private RunAccess {
   bool started_ = false, finished_ = false;
   int snapshot_number_ = 0;
   double last_snapshot_time_ = -std::numeric_limits<double>::infinity();
-  double wall_start_ = 0.0;
+  double wall_start_ = 0.0;       // when this process started stepping (or resumed)
+  double wall_before_resume_ = 0.0;  // wall seconds of the run up to the checkpoint it resumed from
+  // The run's wall time so far, earlier processes of a resumed run included
+  // (the cost line of docs/validation.md's suite table).
+  double run_wall() const { return wall_before_resume_ + wall_seconds() - wall_start_; }
   double progress_time0_ = 0.0;  // code time at wall_start_ (the ETA's origin)
   long progress_every_ = 0;        // ProgressEvery (0: by wall time)
   double progress_interval_ = 10;  // ProgressInterval (s)
