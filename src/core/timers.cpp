@@ -13,7 +13,10 @@ int Timers::area(const std::string& name) {
   return int(names_.size() - 1);
 }
 
-void Timers::add(int area, double seconds) { step_[area] += seconds; }
+void Timers::charge_running(Clock::time_point now) {
+  if (running_ >= 0) step_[running_] += std::chrono::duration<double>(now - since_).count();
+  since_ = now;
+}
 
 void Timers::end_step() {
   for (std::size_t i = 0; i < step_.size(); ++i) {

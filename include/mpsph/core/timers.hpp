@@ -7,11 +7,12 @@
 
 namespace mpsph {
 
+class ScopedTimer;
+
 class Timers {
  public:
   // Index of an area, created on first use; call once at set-up, not per step.
   int area(const std::string& name);
-  void add(int area, double seconds);
   const std::vector<std::string>& names() const { return names_; }
   const std::vector<double>& step() const { return step_; }
   const std::vector<double>& total() const { return total_; }
@@ -20,24 +21,35 @@ class Timers {
   void restore_totals(const std::vector<double>& total);
 
  private:
+  friend class ScopedTimer;
+  using Clock = std::chrono::steady_clock;
+  void charge_running(Clock::time_point now);  // the running area's time up to now
   std::vector<std::string> names_;
   std::vector<double> step_, total_;
+  int running_ = -1;        // the innermost open ScopedTimer's area
+  Clock::time_point since_;  // when it last started counting
 };
 
-// Adds the lifetime of the scope to an area.
+// Adds the lifetime of the scope to an area. Scopes nest exclusively: an
+// inner scope's time is its own area's, not also the enclosing one's, so the
+// areas add up to at most the wall time (the MPI exchanges inside the
+// feedback were counted twice before).
 class ScopedTimer {
  public:
-  ScopedTimer(Timers& t, int area) : t_(t), area_(area), start_(std::chrono::steady_clock::now()) {}
+  ScopedTimer(Timers& t, int area) : t_(t), outer_(t.running_) {
+    t_.charge_running(Timers::Clock::now());
+    t_.running_ = area;
+  }
   ~ScopedTimer() {
-    t_.add(area_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    t_.charge_running(Timers::Clock::now());
+    t_.running_ = outer_;
   }
   ScopedTimer(const ScopedTimer&) = delete;
   ScopedTimer& operator=(const ScopedTimer&) = delete;
 
  private:
   Timers& t_;
-  int area_;
-  std::chrono::steady_clock::time_point start_;
+  int outer_;
 };
 
 double wall_seconds();  // monotonic, since an arbitrary origin
