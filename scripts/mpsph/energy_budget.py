@@ -5,8 +5,10 @@
 For each run: the change of total + radiated energy from the first to the last
 row, the energy radiated, and the two non-conserved terms energy.txt books
 (docs/model.md, "Energy bookkeeping of decoupled runs"), all as fractions of
-|E_0|; the residual d(total + radiated) - unbalanced - renewal is what neither
-term explains. Momentum: the largest |p(t) - p(0)| over the run, in code units
+|E_0|; the residual d(total + radiated) - unbalanced - renewal - mass exchange is
+what none of them explains (runs written before the `mass_exchange` column:
+the energy that star formation and mass return move between gas and stars,
+counted as 0). Momentum: the largest |p(t) - p(0)| over the run, in code units
 and, when the run directory holds snapshots, over the last snapshot's sum of
 m |v| (the scale a momentum error compares with).
 """
@@ -37,10 +39,11 @@ class Budget:
     dp_max: float       # code units
     dp_rel: float | None = None  # dp_max / sum m|v| of the last snapshot
     injected: float = 0.0        # supernova energy put into the gas (energy.txt `injected`)
+    mass_exchange: float = 0.0   # energy moved by gas <-> star mass (energy.txt `mass_exchange`)
 
     @property
     def residual(self) -> float:
-        return self.drift - self.unbalanced - self.renewal
+        return self.drift - self.unbalanced - self.renewal - self.mass_exchange
 
 
 def read_energy(path) -> dict[str, np.ndarray]:
@@ -66,6 +69,7 @@ def budget(energy: dict[str, np.ndarray], run: str = "", momentum_scale: float |
     # Runs written since the feedback module have `injected` and the sum it leaves conserved.
     tr = energy.get("total+radiated-injected", energy["total+radiated"])
     injected = energy.get("injected")
+    exchange = energy.get("mass_exchange")
     p = np.column_stack([energy["px"], energy["py"], energy["pz"]])
     dp = float(np.max(np.linalg.norm(p - p[0], axis=1)))
     return Budget(run=run, t_end=float(energy["time"][-1]), e0=float(e0),
@@ -74,7 +78,8 @@ def budget(energy: dict[str, np.ndarray], run: str = "", momentum_scale: float |
                   unbalanced=float(energy["decoupling_unbalanced"][-1] - energy["decoupling_unbalanced"][0]) / scale,
                   renewal=float(energy["density_renewal"][-1] - energy["density_renewal"][0]) / scale,
                   dp_max=dp, dp_rel=dp / momentum_scale if momentum_scale else None,
-                  injected=float(injected[-1] - injected[0]) / scale if injected is not None else 0.0)
+                  injected=float(injected[-1] - injected[0]) / scale if injected is not None else 0.0,
+                  mass_exchange=float(exchange[-1] - exchange[0]) / scale if exchange is not None else 0.0)
 
 
 def momentum_scale(outdir) -> float | None:
@@ -94,14 +99,15 @@ def momentum_scale(outdir) -> float | None:
 
 def table(budgets: list[Budget]) -> str:
     rows = ["| run | t_end | E_0 | d(total + radiated - injected) | radiated | injected | unbalanced (col 14) "
-            "| renewal (col 15) | residual | max abs(dp) | / sum m abs(v) |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+            "| renewal (col 15) | mass exchange | residual | max abs(dp) | / sum m abs(v) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     pct = lambda x: f"{100 * x:+.2f} %"  # noqa: E731
     for b in budgets:
         rel = f"{b.dp_rel:.2e}" if b.dp_rel is not None else "-"
         rows.append(f"| {b.run} | {b.t_end:.4g} | {b.e0:.5g} | {pct(b.drift)} | {100 * b.radiated:.2f} % | "
                     f"{100 * b.injected:.2f} % | "
-                    f"{pct(b.unbalanced)} | {pct(b.renewal)} | {pct(b.residual)} | {b.dp_max:.3g} | {rel} |")
+                    f"{pct(b.unbalanced)} | {pct(b.renewal)} | {pct(b.mass_exchange)} | {pct(b.residual)} | "
+                    f"{b.dp_max:.3g} | {rel} |")
     return "\n".join(rows)
 
 

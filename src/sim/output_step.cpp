@@ -52,6 +52,7 @@ constexpr EnergyColumn kEnergyColumns[] = {
     {"density_renewal", "energy", "%.6e", [](const Energies& e) { return e.density_renewal; }},
     {"injected", "energy", "%.12e", [](const Energies& e) { return e.injected; }},
     {"total+radiated-injected", "energy", "%.12e", [](const Energies& e) { return e.conserved(); }},
+    {"mass_exchange", "energy", "%.6e", [](const Energies& e) { return e.mass_exchange; }},
 };
 // Index (in the store) and value of the first particle whose value in
 // column `f` a snapshot cannot hold: not finite, or beyond float32's range
@@ -156,8 +157,9 @@ Energies Simulation::energies() {
   e.decoupling_unbalanced = decoupling_unbalanced_;
   e.density_renewal = density_renewal_;
   e.injected = feedback_ ? feedback_->injected() : 0.0;
+  e.mass_exchange = mass_exchange_energy_;
   for (double* q : {&e.kinetic, &e.thermal, &e.potential, &e.radiated, &e.decoupling_unbalanced, &e.density_renewal,
-                    &e.injected})
+                    &e.injected, &e.mass_exchange})
     *q = comm_.sum(*q);
   for (const auto& module : modules_)
     for (const LogColumn& c : module->energy_columns()) e.module_columns.push_back(comm_.sum(c.value()));

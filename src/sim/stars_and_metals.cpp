@@ -9,6 +9,7 @@
 
 #include "mpsph/core/error.hpp"
 #include "mpsph/sim/simulation.hpp"
+#include "mpsph/sph/sph.hpp"
 
 namespace mpsph::sim {
 
@@ -20,9 +21,13 @@ void Simulation::form_stars() {
     if (!comm_.any(!spawns.empty())) return;
     force_pairs_.invalidate();  // (the gas changes: the limiter searches its neighbours again)
     std::vector<std::size_t> parent(spawns.size()), whole;
+    const auto& a = store_.get<double>(sph::field::entropy);
+    const auto& rho = store_.get<double>(sph::field::density);
     for (std::size_t k = 0; k < spawns.size(); ++k) {
       parent[k] = spawns[k].gas;
       if (spawns[k].whole) whole.push_back(spawns[k].gas);
+      // (a star copies its parent's velocity and place: only the thermal energy leaves)
+      mass_exchange_energy_ -= spawns[k].mass * sph::u_from_entropy(a[spawns[k].gas], rho[spawns[k].gas], sph_.gamma);
     }
     // The new stars copy their parents (position, velocity, step), so they are
     // active now and open their first step with the others.

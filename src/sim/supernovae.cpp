@@ -241,12 +241,19 @@ void Simulation::supernovae() {
 
 void Simulation::deposit_metals(const KernelSet& k, const chemistry::Event& e, double fraction,
                                 std::vector<std::size_t>* receivers) {
+  const auto kinetic = [](double m, const Vec3& v) { return 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
+  const auto& a = store_.get<double>(sph::field::entropy);
+  const auto& rho = store_.get<double>(sph::field::density);
   for (const auto& [j, w] : k.members)
     if (const auto i = owned(j)) {
       if (receivers) receivers->push_back(*i);
       chemistry::Composition dm;
-      for (std::size_t x = 0; x < dm.size(); ++x) dm[x] = e.ejecta[x] * fraction * w;
+      double dm_total = 0;
+      for (std::size_t x = 0; x < dm.size(); ++x) dm_total += dm[x] = e.ejecta[x] * fraction * w;
+      const double before = kinetic(store_.mass()[*i], store_.vel()[*i]) + kinetic(dm_total, e.vel);
       chemistry_->receive(store_, *i, dm, e.vel);
+      mass_exchange_energy_ += kinetic(store_.mass()[*i], store_.vel()[*i]) - before +
+                             dm_total * sph::u_from_entropy(a[*i], rho[*i], sph_.gamma);
     }
 }
 

@@ -7,7 +7,8 @@ from mpsph import energy_budget as eb
 from mpsph.testing import write_synthetic_snapshot
 
 
-def _write_energy(path, *, e0=-10.0, drift=-0.3, radiated=2.0, unbalanced=0.05, renewal=-0.4, dp=(0.0, 3.0, 4.0)):
+def _write_energy(path, *, e0=-10.0, drift=-0.3, radiated=2.0, unbalanced=0.05, renewal=-0.4, dp=(0.0, 3.0, 4.0),
+                  exchange=None):
     t = np.linspace(0.0, 1.0, 11)
     s = t  # every booked quantity grows linearly from 0 to its final value
     rad = radiated * s
@@ -17,7 +18,11 @@ def _write_energy(path, *, e0=-10.0, drift=-0.3, radiated=2.0, unbalanced=0.05, 
         dp[0] * s, dp[1] * np.sin(np.pi * s), dp[2] * np.sin(np.pi * s),  # |dp| peaks mid-run at 5
         np.zeros_like(t), np.zeros_like(t), np.ones_like(t),
         rad, total + rad, unbalanced * s, renewal * s])
-    header = "# " + " ".join(eb.COLUMNS)
+    names = list(eb.COLUMNS)
+    if exchange is not None:  # the later columns: injected (none here) and the mass exchange
+        rows = np.column_stack([rows, np.zeros_like(t), total + rad, exchange * s])
+        names += ["injected", "total+radiated-injected", "mass_exchange"]
+    header = "# " + " ".join(names)
     np.savetxt(path, rows, header=header, comments="")
     return path
 
@@ -33,6 +38,12 @@ def test_budget_fractions_and_residual(tmp_path):
     assert b.residual == pytest.approx(-0.03 - 0.005 + 0.04)
     assert b.dp_max == pytest.approx(5.0)
     assert b.dp_rel is None
+
+
+def test_the_mass_exchange_column_is_a_booked_term(tmp_path):
+    b = eb.budget(eb.read_energy(_write_energy(tmp_path / "energy.txt", exchange=0.2)), run="synthetic")
+    assert b.mass_exchange == pytest.approx(0.02)
+    assert b.residual == pytest.approx(-0.03 - 0.005 + 0.04 - 0.02)
 
 
 def test_wrong_columns_are_refused(tmp_path):

@@ -53,6 +53,13 @@ struct Energies {
   // Cumulative thermal energy put into the gas by supernova feedback (hot
   // deposits, promotions, noise resets); 0 without feedback.
   double injected = 0;
+  // Cumulative change of kinetic + thermal energy by the mass that moves
+  // between gas and stars: gas turned into stars takes its thermal energy
+  // along (stars have none); the ejecta join their receivers at the
+  // receiver's specific energy (physics.md §7) and the merged momenta lose
+  // kinetic energy. The potential energy of mass moved from a star to its
+  // neighbours is not counted.
+  double mass_exchange = 0;
 
   Vec3 momentum{};
   Vec3 angular_momentum{};
@@ -234,6 +241,7 @@ class Simulation final : private RunAccess {
     f("radiated", s.radiated_);
     f("decoupling_unbalanced", s.decoupling_unbalanced_);
     f("density_renewal", s.density_renewal_);
+    f("mass_exchange", s.mass_exchange_energy_);
     f("held_density_jumps", s.held_density_jumps_);
     f("held_density_jump_energy", s.held_density_jump_energy_);
     f("moved", s.moved_);
@@ -324,6 +332,7 @@ class Simulation final : private RunAccess {
   double radiated_ = 0.0;  // cumulative, this rank
   double decoupling_unbalanced_ = 0.0;  // cumulative, this rank (Energies::decoupling_unbalanced)
   double density_renewal_ = 0.0;        // cumulative, this rank (Energies::density_renewal)
+  double mass_exchange_energy_ = 0.0;   // cumulative, this rank (Energies::mass_exchange)
   std::uint64_t held_density_jumps_ = 0;  // hold_density_jumps, this rank
   double held_density_jump_energy_ = 0.0;  // ... the thermal energy they would have changed
   std::array<double, kNumTypes> eps_type_{};  // Plummer-equivalent softening per type
