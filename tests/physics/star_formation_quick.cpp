@@ -4,7 +4,8 @@
 //    d rho_g/dt = -c rho_g / tau_dyn(rho_g) within 3 Poisson deviations;
 //  - no star forms below rho* or above T*;
 //  - a closed box conserves mass and every species (present = initial +
-//    produced) to round-off, with metallicities never negative;
+//    produced) to round-off, with metallicities never negative, and its
+//    energy.txt books where its energy went;
 //  - SNIa come at their delay after birth and not before;
 //  - enriched gas cools at the table of its own metallicity;
 //  - broken yield tables and bad parameters stop with file:line errors.
@@ -167,6 +168,21 @@ TEST(Enrichment, ClosedBoxConservesMassAndEverySpecies) {
     }
   ASSERT_GT(p_abs, 0.0);
   for (int d = 0; d < 3; ++d) EXPECT_LT(std::abs(p[d]), 1e-4 * p_abs) << "momentum component " << d;
+  // Energy: no cooling, so the thermal energy that leaves with the gas turned
+  // into stars (and comes back with the ejecta) is what energy.txt books as
+  // mass_exchange, and the rest is the density renewal of the gas around the
+  // holes, as in any run. Measured (this scene): drift -312.3, booked
+  // -200.7 - 112.8, the remainder +1.2 (0.4 % of the drift); without the
+  // mass exchange the books would miss by 64 %.
+  const auto en = scene::read_log(live.out / "energy.txt");
+  const auto& total = en.at("total");
+  const double exchanged = en.at("mass_exchange").back(), drift = total.back() - total.front();
+  std::printf("closed box energy: total %.6e -> %.6e (%+.4e), mass exchange %+.4e, kinetic %.3e, radiated %.4e, "
+              "renewal %.4e\n", total.front(), total.back(), drift, exchanged, en.at("kinetic").back(),
+              en.at("radiated").back(), en.at("density_renewal").back());
+  EXPECT_EQ(en.at("radiated").back(), 0.0);
+  EXPECT_LT(exchanged, -0.3 * std::abs(drift));
+  EXPECT_NEAR(drift, exchanged + en.at("density_renewal").back(), 0.01 * std::abs(drift));
 }
 
 TEST(Enrichment, SNIaComeAtTheirDelayAfterBirthAndNotBefore) {
