@@ -38,7 +38,7 @@ from . import constants as c
 from . import suite
 from .analysis import entropy_from_u, hot_cold_split
 from .figure1 import DISC_RADIUS_KPC, disc_coordinates, kpc_to_code
-from .snapshot import load
+from .snapshot import Snapshot, load
 
 DEFAULT_TIME_GYR = 1.2
 DEFAULT_EXTENT_KPC = 300.0
@@ -58,8 +58,22 @@ class Component:
     mass: np.ndarray
 
 
-def disc_components(run: suite.SuiteRun) -> list[Component]:
-    """Hot gas, cold gas and stars of the run's measured snapshot in the disc frame."""
+@dataclass
+class DiscFrame:
+    """The gas and stars of a run's measured snapshot in the disc frame: positions in h^-1 kpc
+    from the centre, velocities (code units) relative to the baryons inside DISC_RADIUS_KPC,
+    gas first."""
+
+    snap: Snapshot
+    hot: np.ndarray     # gas with A >= A_crit (Table 1's split)
+    pos: np.ndarray
+    vel: np.ndarray
+    mass: np.ndarray
+    n_gas: int
+
+
+def disc_frame_of(run: suite.SuiteRun) -> DiscFrame:
+    """Figure 1's disc frame of the run's measured snapshot (z along the cold gas + stars' angular momentum)."""
     res = run.result
     snap = load(res.snapshot)
     gas, stars = snap.gas, snap.stars
@@ -77,8 +91,15 @@ def disc_components(run: suite.SuiteRun) -> list[Component]:
     vel = np.concatenate([d["Velocities"] for d in parts]).astype(np.float64)
     mass = np.concatenate([d["Masses"] for d in parts]).astype(np.float64)
     cold_baryons = np.concatenate([~hot, np.ones(n_star, bool)])
-    x, _ = disc_coordinates(pos, vel, mass, cold_baryons, DISC_RADIUS_KPC)
-    xg, mg, xs, ms = x[:n_gas], mass[:n_gas], x[n_gas:], mass[n_gas:]
+    x, v = disc_coordinates(pos, vel, mass, cold_baryons, DISC_RADIUS_KPC)
+    return DiscFrame(snap, hot, x, v, mass, n_gas)
+
+
+def disc_components(run: suite.SuiteRun) -> list[Component]:
+    """Hot gas, cold gas and stars of the run's measured snapshot in the disc frame."""
+    f = disc_frame_of(run)
+    n, hot = f.n_gas, f.hot
+    xg, mg, xs, ms = f.pos[:n], f.mass[:n], f.pos[n:], f.mass[n:]
     return [Component("hot gas", xg[hot], mg[hot]), Component("cold gas", xg[~hot], mg[~hot]),
             Component("stars", xs, ms)]
 

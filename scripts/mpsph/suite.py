@@ -140,11 +140,16 @@ def csv_path(png) -> Path:
     return Path(png).with_suffix(".csv")
 
 
-def parser(prog: str, doc: str, default_out: str, default_time: float | None) -> argparse.ArgumentParser:
-    """The options every suite figure shares: RUN_DIR..., --out, --label, (--time)."""
+def parser(prog: str, doc: str, default_out: str, default_time: float | None, *,
+           one_run: bool = False) -> argparse.ArgumentParser:
+    """The options every suite figure shares: RUN_DIR..., --out, --label, (--time).
+    ``one_run``: a single RUN_DIR (still a one-element list in ``runs``)."""
     ap = argparse.ArgumentParser(prog=f"python -m mpsph.{prog}", description=doc.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run output directories")
+    if one_run:
+        ap.add_argument("runs", nargs=1, metavar="RUN_DIR", help="run output directory")
+    else:
+        ap.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run output directories")
     ap.add_argument("--out", default=default_out, metavar="PNG",
                     help=f"PNG to write (default {default_out}); the CSV goes next to it (.csv)")
     ap.add_argument("--label", action="append", metavar="LABEL",

@@ -291,6 +291,16 @@ def write_synthetic_snapshot(path, *, nfiles: int = 1, comoving: bool = False,
                              config=config)
 
 
+def ring(n: int, radius: float, z=0.0, v_rot: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(positions, velocities) of n particles evenly on a circle in a disc plane, rotating
+    anticlockwise about +z at v_rot; ``z`` one height or one per particle."""
+    a = 2 * np.pi * np.arange(n) / n
+    zs = np.broadcast_to(np.asarray(z, float), (n,))
+    pos = np.column_stack([radius * np.cos(a), radius * np.sin(a), zs])
+    vel = np.column_stack([-v_rot * np.sin(a), v_rot * np.cos(a), np.zeros(n)])
+    return pos, vel
+
+
 def stored_from_code(arr, hexp: float, hubble: float, keep_negative: bool = False) -> np.ndarray:
     """Internal (h-scaled) values -> the h-free numbers a spec-1.1 non-comoving file stores."""
     arr = np.asarray(arr)
@@ -317,4 +327,4 @@ def overwrite_with_code_values(path, ptype: int, values: dict[str, np.ndarray]) 
 
 
 __all__ = ["write_synthetic_snapshot", "SyntheticSnapshot", "ELEMENTS", "stored_from_code",
-           "overwrite_with_code_values"]
+           "overwrite_with_code_values", "ring"]

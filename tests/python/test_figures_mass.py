@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from mpsph import figure4, figure5, figure10, figure11, figure12, suite
-from mpsph.testing import write_synthetic_snapshot
+from mpsph.testing import ring, write_synthetic_snapshot
 
 GYR_PER_CODE_TIME = 3.085678e16 / 3.15576e16   # h^-1 Gyr per code time unit (default units)
 TIMES_CODE = (0.8, 0.87, 0.95)                   # 0.782, 0.851, 0.929 h^-1 Gyr: 0.85 picks the middle one
@@ -257,15 +257,6 @@ def test_figure5_run_without_its_twin_is_an_error_naming_it(tmp_path):
 
 
 # --- Fig. 4: face-on maps ---------------------------------------------------------------------------------
-
-def ring(n, radius, z=0.0, v_rot=0.0):
-    """n particles evenly on a circle in the disc plane, rotating anticlockwise about +z at v_rot."""
-    a = 2 * np.pi * np.arange(n) / n
-    zs = np.broadcast_to(np.asarray(z, float), (n,))
-    pos = np.column_stack([radius * np.cos(a), radius * np.sin(a), zs])
-    vel = np.column_stack([-v_rot * np.sin(a), v_rot * np.cos(a), np.zeros(n)])
-    return pos, vel
-
 
 def disc_scene(hot_radii=(100.0, 250.0, 500.0)):
     """Disc-frame particles (h^-1 kpc, code masses). Stars: 4 × 2 at R = 2, 8 × 1 at R = 5. Cold gas:
