@@ -126,9 +126,10 @@ def test_run_writes_snapshots_and_logs(finished_run):
         assert (out / f).stat().st_size > 0
     e = np.loadtxt(out / "energy.txt")
     header = (out / "energy.txt").read_text().splitlines()[0].lstrip("#").split()
-    assert header[-2:] == ["injected", "total+radiated-injected"]  # no feedback: injected stays 0
-    assert e.shape == (3, 17)
-    assert np.all(e[:, 15] == 0) and np.allclose(e[:, 16], e[:, 12])
+    # no feedback and no stars: injected and the mass exchange stay 0
+    assert header[-3:] == ["injected", "total+radiated-injected", "mass_exchange"]
+    assert e.shape == (3, 18)
+    assert np.all(e[:, 15] == 0) and np.allclose(e[:, 16], e[:, 12]) and np.all(e[:, 17] == 0)
     assert np.allclose(e[:, 0], [0, 0.001, 0.002])
     # Kinetic + potential is conserved by the integrator to far better than 1e-3 over 0.4 t_dyn.
     assert abs(e[-1, 4] / e[0, 4] - 1) < 1e-3
