@@ -8,7 +8,8 @@ energy budget (drift of total + radiated - injected and the residual that no
 booked term explains, as fractions of |E_0|); and the four Table 1 columns.
 For every pair X / X-H (9000 and 40000 particles per component) the change of
 each Table 1 column against the cost ratio. Writes <out>.md, <out>.csv,
-<out>_pairs.csv and <out>.png (|change| against cost ratio).
+<out>_pairs.csv and <out>.png (|change| against the update ratio and, where both
+wall times cover whole runs, the wall-time ratio).
 
 Where the numbers come from:
 - wall time: the "finished at ... s wall" line of the run's log (paper-suite
@@ -59,6 +60,7 @@ class RunCost:
     residual: float | None
     table: dict[str, float | None] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
+    whole_wall: bool = True   # wall_s covers the whole run (not the last process of a resumed one)
 
     @property
     def us_per_update(self) -> float | None:
@@ -134,6 +136,7 @@ def measure(run_dir, *, t_gyr: float = 1.0, log_suffix: str = ".log") -> RunCost
         notes.append(f"Table 1 columns not measured: {e}")
     as_int = lambda k: int(tot[k]) if k in tot else None  # noqa: E731
     return RunCost(name=name, n_gas=counts.get("gas"), finished=finished, resumed=resumed, wall_s=wall,
+                   whole_wall=wall is None or whole,
                    steps=as_int("steps"), updates=as_int("updates"), gas_updates=as_int("gas_updates"),
                    min_bin=low, dt_min=None if low is None or seg is None else seg * 2.0 ** (low - MAX_BIN),
                    drift=drift, residual=residual, table=cols, notes=notes)
@@ -148,6 +151,11 @@ class Pair:
     def cost_ratio(self) -> float | None:
         a, b = self.low.wall_s, self.high.wall_s
         return b / a if a and b else None
+
+    @property
+    def whole_wall(self) -> bool:
+        """Both wall times cover their whole runs, so cost_ratio compares like with like."""
+        return self.low.whole_wall and self.high.whole_wall
 
     @property
     def update_ratio(self) -> float | None:
@@ -207,24 +215,28 @@ def write_csv(runs: list[RunCost], prs: list[Pair], out: Path) -> None:
 
 
 def plot(prs: list[Pair], path: Path) -> None:
+    """|change| of each column against the particle-update ratio (left: every pair, resumes
+    included) and the wall-time ratio (right: pairs whose wall times both cover the whole run)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
     markers = dict(zip(COLUMNS, "osD^"))
-    for k, p in enumerate(prs):
-        for c in COLUMNS:
-            d = p.change(c)
-            if d is None or p.cost_ratio is None:
-                continue
-            ax.plot(p.cost_ratio, abs(d), markers[c], color=f"C{k}", ms=7,
-                    label=f"{p.low.name}: {COLUMN_TITLES[c]}")
-    ax.set_xlabel("wall time ratio, 40000 / 9000 particles")
-    ax.set_ylabel("|change of the Table 1 column|")
-    ax.set_title("S06 suite: resolution change against cost")
+    costs = (("particle-update ratio, 40000 / 9000 particles", lambda p: p.update_ratio),
+             ("wall time ratio, 40000 / 9000 particles", lambda p: p.cost_ratio if p.whole_wall else None))
+    for ax, (title, cost) in zip(axes, costs):
+        for k, p in enumerate(prs):
+            for c in COLUMNS:
+                d, x = p.change(c), cost(p)
+                if d is None or x is None:
+                    continue
+                ax.plot(x, abs(d), markers[c], color=f"C{k}", ms=7, label=f"{p.low.name}: {COLUMN_TITLES[c]}")
+        ax.set_xlabel(title)
+    axes[0].set_ylabel("|change of the Table 1 column|")
+    fig.suptitle("S06 suite: resolution change against cost")
     if prs:
-        ax.legend(fontsize=6, ncol=2)
+        axes[0].legend(fontsize=6, ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

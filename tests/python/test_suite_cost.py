@@ -72,14 +72,17 @@ def test_each_run_gives_its_cost_bins_energy_and_table_columns(suite):
     hi = suite_cost.measure(suite[1])
     assert hi.resumed and hi.min_bin == 22 and hi.drift == pytest.approx(0.02)
     assert hi.table["mstar_over_mbar"] == pytest.approx(0.75, rel=1e-6)     # 24 / 32
-    assert hi.wall_s == 200.0 and not any("last process" in n for n in hi.notes)
+    assert hi.wall_s == 200.0 and hi.whole_wall and not any("last process" in n for n in hi.notes)
 
 
 def test_a_resumed_run_of_a_build_without_the_whole_wall_time_gets_a_note(tmp_path):
     old = make_run(tmp_path, "F9-0.5-H", star_mass=8.0, wall=60.0, updates=900, bins_lines=["25:7"], resumed=True)
     r = suite_cost.measure(old)
-    assert r.resumed and r.wall_s == 60.0
+    assert r.resumed and r.wall_s == 60.0 and not r.whole_wall
     assert any("wall time of the last process only" in n for n in r.notes)
+    twin = make_run(tmp_path, "F9-0.5", star_mass=8.0, wall=30.0, updates=300, bins_lines=["25:7"])
+    (p,) = suite_cost.pairs([suite_cost.measure(twin), r])
+    assert not p.whole_wall and p.update_ratio == pytest.approx(3.0)
 
 
 def test_pairs_give_the_change_of_each_column_against_the_cost_ratio(suite):
