@@ -8,7 +8,11 @@ row, the energy radiated, and the two non-conserved terms energy.txt books
 |E_0|; the residual d(total + radiated) - unbalanced - renewal - mass exchange is
 what none of them explains (runs written before the `mass_exchange` column:
 the energy that star formation and mass return move between gas and stars,
-counted as 0). Momentum: the largest |p(t) - p(0)| over the run, in code units
+counted as 0). The residual is an energy error only where the renewal is
+decoupling's jumps: in standard SPH the renewal is the density prediction's
+error, which the integrator does not pay (feedback rows without decoupling:
+drift +1.2 %, renewal +78 %, residual -82 % of |E_0|; docs/validation.md),
+and there the drift is the energy error. Momentum: the largest |p(t) - p(0)| over the run, in code units
 and, when the run directory holds snapshots, over the last snapshot's sum of
 m |v| (the scale a momentum error compares with).
 """
