@@ -12,9 +12,11 @@ counted as 0). The residual is an energy error only where the renewal is
 decoupling's jumps: in standard SPH the renewal is the density prediction's
 error, which the integrator does not pay (feedback rows without decoupling:
 drift +1.2 %, renewal +78 %, residual -82 % of |E_0|; docs/validation.md),
-and there the drift is the energy error. Momentum: the largest |p(t) - p(0)| over the run, in code units
-and, when the run directory holds snapshots, over the last snapshot's sum of
-m |v| (the scale a momentum error compares with).
+and there the drift is the energy error.
+
+Momentum: the largest |p(t) - p(0)| over the run, in code units and, when the
+run directory holds snapshots, over the last snapshot's sum of m |v| (the
+scale a momentum error compares with).
 """
 
 from __future__ import annotations
