@@ -330,7 +330,7 @@ void Simulation::compute_density() {
       rho_predicted.push_back(rho[i]);
     }
   }
-  const sph::DensityReport rep = hydro_density(s, gas_tree_, sph_, ws_active_gas(), decoupling_, box_size_);
+  const sph::DensityReport rep = density_loop(ws_active_gas());
   hold_density_jumps(rep, ws_active_gas(), u_predicted, rho_predicted);
   // At start-up the entropy is only known after the density (start_up).
   if (running) {
@@ -340,6 +340,17 @@ void Simulation::compute_density() {
   share_active_gas();
   // Active particles' new h must be visible to every later pair search.
   gas_tree_.update_hmax(s.get<double>(sph::field::hsml));
+}
+
+// The density loop over `w` (world indices). A particle whose h does not
+// converge stops the run with the diagnostic snapshot, as every other
+// failure of a step does.
+sph::DensityReport Simulation::density_loop(std::span<const std::size_t> w) {
+  try {
+    return hydro_density(ws(), gas_tree_, sph_, w, decoupling_, box_size_);
+  } catch (const Error& e) {
+    fail(e.what());
+  }
 }
 
 // With decoupling a hot particle's density counts only the neighbours it

@@ -399,7 +399,7 @@ void Simulation::renew_density(std::span<const std::size_t> local) {
   }
   ParticleStore& s = ws();
   // (the callers decide what the particles' energies do across the renewal)
-  hold_density_jumps(hydro_density(s, gas_tree_, sph_, w, decoupling_, box_size_), w, {}, {});
+  hold_density_jumps(density_loop(w), w, {}, {});
   sph::update_thermodynamics(s, sph_, w);
   if (distributed_) {
     const auto t = timed(Area::communication);

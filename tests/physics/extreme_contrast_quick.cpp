@@ -8,7 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <set>
+#include <vector>
 #include <string>
 
 #include "gas_box.hpp"
@@ -46,6 +49,63 @@ TEST(ExtremeContrast, HotParticleAmongColdGasRunsWithDecoupling) {
   // Its Courant step follows its own sound speed although it has no coupled
   // pair (H / c = 2.5e-7 here): several steps, not one of 2e-6.
   EXPECT_GE(live.sim->steps(), 5u);
+}
+
+// A clump of 20 such particles around one that received 17 times its mass
+// in ejecta (supernova ejecta go to a star's few hot neighbours): the heavy
+// one wants DesNumNgb times its own mass inside its kernel, and its 19
+// coupled neighbours hold far less at any H, though more than the
+// DesNumNgb/4 of the rule's first form. Its h iteration searched the whole
+// box and stopped the run ("smoothing length runs away": a 40 000 + 40 000
+// F12-0.5 with IC seed 2, H = 18195, 27 coupled neighbours, 17.4 times the
+// mean gas mass). Now it counts everyone too.
+TEST(ExtremeContrast, HeavyHotParticleInASmallHotClumpRunsWithDecoupling) {
+  constexpr double kHeavy = 12.0;  // 19 coupled neighbours of 1 m hold < DesNumNgb x 12 m at any H
+  scene::Box b = scene::make_box(0.1, 1e4, 10.0, 12);
+  auto& u = b.ics.get<double>("InternalEnergy");
+  const auto& x = b.ics.pos();
+  const auto d2 = [&](std::size_t i) {
+    double s2 = 0;
+    for (int k = 0; k < 3; ++k) s2 += (x[i][k] - 5.0) * (x[i][k] - 5.0);
+    return s2;
+  };
+  std::vector<std::size_t> order(b.ics.n_gas());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return d2(i) < d2(j); });
+  constexpr std::size_t kClump = 20;
+  for (std::size_t k = 0; k < kClump; ++k) u[order[k]] *= 1e10;
+  b.ics.mass()[order[0]] *= kHeavy;
+  b.info.box_size = 0;  // (isolated: no periodic images to complete a kernel)
+  const std::string keys =
+      "GravityOn 0\nBoxSize 0\nHubbleParam 0.7\nSofteningComovingClass0 0.01\nDecouplingOn 1\n"
+      "TimeMax 2e-6\nTimeBetSnapshot 2e-6\n";
+  auto live = scene::start_scene("extreme_contrast_clump", b.ics, keys, b.info);
+  ASSERT_NO_THROW(live.sim->run());
+  EXPECT_TRUE(live.sim->finished());
+  const ParticleStore& s = live.sim->particles();
+  const auto& h = s.get<double>("SmoothingLength");
+  const auto& rho = s.get<double>("Density");
+  std::set<std::uint64_t> hot_ids;
+  for (std::size_t k = 1; k < kClump; ++k) hot_ids.insert(b.ics.id()[order[k]]);
+  double h_cold_max = 0, h_hot_max = 0, h_heavy = 0, rho_heavy = 0;
+  for (std::size_t i = 0; i < s.n_gas(); ++i) {
+    ASSERT_TRUE(std::isfinite(h[i]) && std::isfinite(rho[i]) && rho[i] > 0) << i;
+    if (s.id()[i] == b.ics.id()[order[0]]) {
+      h_heavy = h[i];
+      rho_heavy = rho[i];
+      continue;
+    }
+    double& m = hot_ids.count(s.id()[i]) ? h_hot_max : h_cold_max;
+    m = std::max(m, h[i]);
+  }
+  std::printf("clump: h heavy %.4g (rho / box %.3g), other hot max %.4g, cold max %.4g, %llu steps\n", h_heavy,
+              rho_heavy / b.rho, h_hot_max, h_cold_max, static_cast<unsigned long long>(live.sim->steps()));
+  // The call whose H would have run away counts everyone; later calls start
+  // from that H and find enough coupled mass within 100x of it: measured
+  // H = 3.6 times the cold gas's (before: H = 34 470 and the run stopped).
+  EXPECT_GT(h_heavy, 1.5 * h_cold_max);
+  EXPECT_LT(h_heavy, 5.0 * h_cold_max);
+  EXPECT_LT(h_hot_max, 3.0 * h_cold_max);
 }
 
 // The same particle without decoupling: a point explosion with a contrast of

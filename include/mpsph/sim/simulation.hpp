@@ -173,6 +173,7 @@ class Simulation final : private RunAccess {
   void reorder_along_curve();
   void find_active();
   void compute_density();
+  sph::DensityReport density_loop(std::span<const std::size_t> w);
   void compute_gravity(gravity::Opening opening);
   void compute_hydro_forces();
   double active_gas_thermal_energy();  // this rank's active gas, from A and rho as they stand

@@ -56,10 +56,14 @@ struct DensityReport {
 };
 
 // A decoupled particle whose H would grow beyond this factor in one call
-// while it still sees fewer than a quarter of DesNumNgb coupled neighbours
-// has (almost) none near it — a hot particle among cold gas only, as
-// supernova heating makes them: it counts all its neighbours this time, as in
-// standard SPH, instead of searching the whole volume for coupled ones.
+// while its coupled neighbours still hold less than DesNumNgb particle
+// masses has (almost) no coupled gas near it — a hot particle among cold gas
+// only, as supernova heating makes them, or a hot particle made heavy by
+// ejecta among a few hot ones (it wants DesNumNgb times its own mass): it
+// counts all its neighbours this time, as in standard SPH, instead of
+// searching the whole volume for coupled gas that may not exist. (The first
+// form of the rule asked for fewer than DesNumNgb/4 coupled neighbours; a
+// heavy particle with 27 stopped a 40 000 + 40 000 F12-0.5.)
 inline constexpr double kDecoupledGrowthLimit = 100.0;
 
 namespace detail {
@@ -213,7 +217,7 @@ DensityReport compute_density(ParticleStore& store, const Finder& finder, const 
       }
       h_new = std::max(h_new, p.min_hsml);
       if constexpr (Excl::enabled) {
-        if (h_new > kDecoupledGrowthLimit * h_start && double(s.n_ngb) < 0.25 * n0) {
+        if (h_new > kDecoupledGrowthLimit * h_start && n_eff < n_lo) {
 #pragma omp critical(mpsph_density_fallback)
           fallback.push_back(i);  // done again below, counting everyone
           return;
