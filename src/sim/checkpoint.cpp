@@ -155,7 +155,7 @@ void Simulation::resume() {
   each_state(*this, ArchiveLoad{a, "sim/"});
   // Cost counters go on too: the finished line and timings.txt's totals are
   // the whole run's (the wall time of steps redone after the checkpoint is lost).
-  const double wall_before = a.get<double>("sim/run_wall");
+  wall_before_resume_ = a.get<double>("sim/run_wall");
   timers_.restore_totals(a.get_vector<double>("sim/timer_totals"));
   // Segments up to the current one stay as they were (the current step's
   // ticks refer to it); later ones follow the parameters given now.
@@ -200,7 +200,6 @@ void Simulation::resume() {
   started_ = true;
   checkpoint_generation_ = generation;
   wall_start_ = last_checkpoint_wall_ = wall_seconds();
-  wall_before_resume_ = wall_before;
   progress_time0_ = time();
   info_log_.line("# resumed from " + a.path().filename().string() + " at step " + std::to_string(steps_) + ", t = " +
                  std::to_string(time()));

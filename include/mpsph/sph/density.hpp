@@ -61,9 +61,8 @@ struct DensityReport {
 // only, as supernova heating makes them, or a hot particle made heavy by
 // ejecta among a few hot ones (it wants DesNumNgb times its own mass): it
 // counts all its neighbours this time, as in standard SPH, instead of
-// searching the whole volume for coupled gas that may not exist. (The first
-// form of the rule asked for fewer than DesNumNgb/4 coupled neighbours; a
-// heavy particle with 27 stopped a 40 000 + 40 000 F12-0.5.)
+// searching the whole volume for coupled gas that may not exist
+// (docs/model.md, "Too few coupled neighbours").
 inline constexpr double kDecoupledGrowthLimit = 100.0;
 
 namespace detail {
