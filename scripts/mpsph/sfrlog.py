@@ -27,11 +27,20 @@ REQUIRED = ("time", "sfr_msun_per_yr")
 
 def read_sfr(path) -> dict[str, np.ndarray]:
     """All columns of an sfr.txt by header name (a leading ``#`` is allowed)."""
+    return read_named_columns(path, REQUIRED)
+
+
+def read_named_columns(path, required=()) -> dict[str, np.ndarray]:
+    """All columns of a log whose first line names them (sfr.txt, feedback.txt), by name.
+
+    Further ``#`` lines (the units line) are skipped; a missing required column,
+    a repeated name or rows of another width are a ValueError.
+    """
     path = Path(path)
     with path.open() as f:
         header = f.readline()
     names = header.lstrip("#").split()
-    missing = [n for n in REQUIRED if n not in names]
+    missing = [n for n in required if n not in names]
     if missing:
         raise ValueError(f"{path}: header {names} lacks the column(s) {missing}")
     if len(set(names)) != len(names):

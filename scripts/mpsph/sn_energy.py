@@ -26,6 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .sfrlog import read_named_columns
+
 # Identities hold to round-off; a larger gap means an unbooked flow.
 IDENTITY_TOLERANCE = 1e-6
 
@@ -55,17 +57,17 @@ class SnEnergy:
         return self.reservoirs - (self.promoted + self.noise + self.sf_lost + self.held)
 
 
+# The feedback.txt columns this reads (src/feedback/module.cpp writes them).
+COLUMNS = ("time", "E_snii", "E_snia", "E_radiated", "E_hot", "E_to_reservoirs", "E_lost_no_gas", "E_promoted",
+           "E_noise", "E_sf_lost", "E_reservoir_total")
+
+
 def read_last_row(path) -> dict[str, float]:
-    """The last row of feedback.txt by column name (the header line names them)."""
-    path = Path(path)
-    with path.open() as f:
-        names = f.readline().lstrip("#").split()
-    data = np.loadtxt(path, ndmin=2)
-    if data.shape[0] == 0:
+    """The last row of feedback.txt by column name."""
+    columns = read_named_columns(path, COLUMNS)
+    if not len(columns["time"]):
         raise ValueError(f"{path}: no rows")
-    if data.shape[1] != len(names):
-        raise ValueError(f"{path}: {data.shape[1]} columns but the header names {len(names)}")
-    return dict(zip(names, data[-1]))
+    return {name: float(values[-1]) for name, values in columns.items()}
 
 
 def sn_energy(row: dict[str, float], run: str = "") -> SnEnergy:

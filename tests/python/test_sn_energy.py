@@ -75,3 +75,14 @@ def test_a_run_without_supernovae_is_refused(tmp_path):
         sn.main([str(d), "--out", str(tmp_path / "o")])
     with pytest.raises(SystemExit):
         sn.main([str(tmp_path / "missing"), "--out", str(tmp_path / "o")])
+
+
+def test_a_file_without_the_needed_columns_is_refused_by_name(tmp_path, capsys):
+    d = tmp_path / "old"
+    d.mkdir()
+    (d / "feedback.txt").write_text("# time E_snii E_snia\n1 2 3\n")
+    with pytest.raises(ValueError, match="E_hot"):
+        sn.read_last_row(d / "feedback.txt")
+    with pytest.raises(SystemExit):
+        sn.main([str(d), "--out", str(tmp_path / "o")])
+    assert "lacks the column" in capsys.readouterr().err
