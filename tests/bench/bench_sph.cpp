@@ -137,6 +137,26 @@ int main(int argc, char** argv) {
     acc_b.assign(g.acc, g.acc + n);
   }
   const double updates = static_cast<double>(n) * reps;
+  {
+    // How the grouped searches are shaped: targets per group, candidates per gather.
+    const auto runs = tree::target_runs(tree, std::span<const Vec3>(g.pos, n), std::span<const double>(g.hsml, n),
+                                      active);
+    tree::GasGroup grp(tree);
+    double cand_d = 0, cand_f = 0, grouped_targets = 0;
+    for (const auto& r : runs.runs) {
+      if (r.end - r.begin == 1) continue;
+      grouped_targets += static_cast<double>(r.end - r.begin);
+      grp.gather_spheres(r.centre, r.extent, tree::kGroupReach * r.hmax);
+      cand_d += static_cast<double>(grp.size());
+      grp.gather_pairs(r.centre, r.extent, r.hmax);
+      cand_f += static_cast<double>(grp.size());
+    }
+    const double ng = static_cast<double>(runs.runs.size());
+    std::printf("groups %zu (%.2f targets each, %.1f %% of targets alone); candidates per gather: density %.1f, "
+                "force %.1f\n",
+                runs.runs.size(), static_cast<double>(n) / ng, 100.0 * (static_cast<double>(n) - grouped_targets) / n,
+                cand_d / ng, cand_f / ng);
+  }
   const auto report = [&](const char* name, const Timing& tm) {
     std::printf("%s per particle update (CPU us): tree %.3f  density %.3f  thermo %.3f  force %.3f  | "
                 "density+force %.3f  (%.3g updates/s)\n",

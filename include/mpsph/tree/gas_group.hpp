@@ -16,6 +16,9 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 #include "mpsph/core/threads.hpp"
 #include "mpsph/tree/tree.hpp"
@@ -38,10 +41,10 @@ class GasGroup {
   }
   // Back to a pass-through: every query goes to the tree.
   void clear() {
-    j_.clear();
+    c_.n = 0;
     radius_ = -1.0;
   }
-  std::size_t size() const { return j_.size(); }
+  std::size_t size() const { return c_.n; }
 
   template <class F>
   void for_each_in_sphere(const Vec3& x, double r, F&& f) const {
@@ -60,25 +63,18 @@ class GasGroup {
   static constexpr double kSlack = 1e-9;
 
   void gather(const Vec3& centre, double radius, double pad, bool scatter) {
-    for (auto* v : {&x_, &y_, &z_, &hh_}) v->clear();
-    j_.clear();
+    c_.n = 0;
     centre_ = centre;
     scatter_ = scatter;
     const double r = radius * (1.0 + 2.0 * kSlack);
     const double p = pad * (1.0 + 2.0 * kSlack) + kSlack * radius;
-    // Structure of arrays, so that the scans' first loop vectorises.
-    tree_->collect_gas(centre, r, p, scatter, [&](const Vec3& x, double h, std::uint32_t j) {
-      x_.push_back(x[0]);
-      y_.push_back(x[1]);
-      z_.push_back(x[2]);
-      hh_.push_back(h * h);
-      j_.push_back(j);
-    });
+    tree_->collect_gas(centre, r, p, scatter, c_);
     radius_ = radius;
     pad_ = pad;
-    const std::size_t n = j_.size();
-    for (auto* v : {&dx_, &dy_, &dz_, &d2_}) v->resize(n);
-    hit_.resize(n);
+    const std::size_t n = c_.n;
+    if (dx_.size() < n)
+      for (auto* v : {&dx_, &dy_, &dz_, &d2_}) v->resize(c_.j.size());
+    if (hit_.size() < n) hit_.resize(c_.j.size());
   }
 
   // f(j, dx, r2) for the candidates with r2 < lim2 (pairs: < max(lim2, h_j^2)),
@@ -91,9 +87,51 @@ class GasGroup {
   }
   template <bool kPairs, bool kPeriodic, class F>
   void scan(const Vec3& x, double lim2, F&& f) const {
-    const std::size_t n = j_.size();
-    // The tree's minimum image (Tree::wrap) as selects, with its box in registers.
+    const std::size_t n = c_.n;
     const double box = tree_->box_size(), half = 0.5 * box;
+    const double x0 = x[0], x1 = x[1], x2 = x[2];
+    const double *px = c_.x.data(), *py = c_.y.data(), *pz = c_.z.data(), *hh = c_.hh.data();
+    const std::uint32_t* pj = c_.j.data();
+    double *ox = dx_.data(), *oy = dy_.data(), *oz = dz_.data(), *od = d2_.data();
+    std::uint32_t* oj = hit_.data();
+    std::size_t nh = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    // Eight candidates at a time; the hits' offsets, distances and indices
+    // are compress-stored in list order. The same operations as the scalar
+    // loop below (the image as two selects, (a*a + b*b) + c*c), so both
+    // give the same bits.
+    const __m512d vbox = _mm512_set1_pd(box), vhalf = _mm512_set1_pd(half), vmhalf = _mm512_set1_pd(-half);
+    const __m512d vx0 = _mm512_set1_pd(x0), vx1 = _mm512_set1_pd(x1), vx2 = _mm512_set1_pd(x2);
+    const __m512d vlim2 = _mm512_set1_pd(lim2);
+    const auto vimage = [&](__m512d d) {
+      if constexpr (kPeriodic) {
+        d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, vhalf, _CMP_GT_OQ), d, vbox);
+        d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, vmhalf, _CMP_LT_OQ), d, vbox);
+      }
+      return d;
+    };
+    for (std::size_t k = 0; k < n; k += 8) {
+      const __mmask8 live = n - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (n - k)) - 1u);
+      const __m512d a = vimage(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, px + k), vx0));
+      const __m512d b = vimage(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, py + k), vx1));
+      const __m512d c = vimage(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, pz + k), vx2));
+      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(c, c));
+      __m512d lim = vlim2;
+      if constexpr (kPairs) {  // std::max(lim2, h_j^2)
+        const __m512d hj2 = _mm512_maskz_loadu_pd(live, hh + k);
+        lim = _mm512_mask_mov_pd(vlim2, _mm512_cmp_pd_mask(vlim2, hj2, _CMP_LT_OQ), hj2);
+      }
+      const __mmask8 m = _mm512_mask_cmp_pd_mask(live, d2, lim, _CMP_LT_OQ);
+      _mm512_mask_compressstoreu_pd(ox + nh, m, a);
+      _mm512_mask_compressstoreu_pd(oy + nh, m, b);
+      _mm512_mask_compressstoreu_pd(oz + nh, m, c);
+      _mm512_mask_compressstoreu_pd(od + nh, m, d2);
+      _mm256_mask_compressstoreu_epi32(oj + nh, m, _mm256_maskz_loadu_epi32(live, pj + k));
+      nh += static_cast<std::size_t>(__builtin_popcount(m));
+    }
+#else
+    // The tree's minimum image (Tree::wrap) as selects. Every candidate is
+    // written at slot nh, which is kept when it is a hit: no branch.
     const auto image = [box, half](double d) {
       if constexpr (kPeriodic) {
         d = d > half ? d - box : d;
@@ -102,26 +140,18 @@ class GasGroup {
         return d;
       }
     };
-    const double x0 = x[0], x1 = x[1], x2 = x[2];
-    const double *px = x_.data(), *py = y_.data(), *pz = z_.data();
-    double *ox = dx_.data(), *oy = dy_.data(), *oz = dz_.data(), *od = d2_.data();
     for (std::size_t k = 0; k < n; ++k) {
       const double a = image(px[k] - x0), b = image(py[k] - x1), c = image(pz[k] - x2);
-      ox[k] = a;
-      oy[k] = b;
-      oz[k] = c;
-      od[k] = a * a + b * b + c * c;
+      const double d2 = a * a + b * b + c * c;
+      ox[nh] = a;
+      oy[nh] = b;
+      oz[nh] = c;
+      od[nh] = d2;
+      oj[nh] = pj[k];
+      nh += kPairs ? d2 < std::max(lim2, hh[k]) : d2 < lim2;
     }
-    std::uint32_t* hit = hit_.data();
-    std::size_t nh = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      hit[nh] = static_cast<std::uint32_t>(k);
-      nh += kPairs ? od[k] < std::max(lim2, hh_[k]) : od[k] < lim2;
-    }
-    for (std::size_t m = 0; m < nh; ++m) {
-      const std::uint32_t k = hit[m];
-      f(static_cast<std::size_t>(j_[k]), Vec3{ox[k], oy[k], oz[k]}, od[k]);
-    }
+#endif
+    for (std::size_t m = 0; m < nh; ++m) f(static_cast<std::size_t>(oj[m]), Vec3{ox[m], oy[m], oz[m]}, od[m]);
   }
   // A query centred at x with radius h is served from the list when the list
   // holds every particle it can find: |x - c| + h <= radius (gather), and for
@@ -138,10 +168,9 @@ class GasGroup {
   }
 
   const Tree* tree_;
-  std::vector<double> x_, y_, z_, hh_;  // the candidates: tree positions, h^2
-  std::vector<std::uint32_t> j_;
+  GasCandidates c_;
   mutable std::vector<double> dx_, dy_, dz_, d2_;  // scan scratch
-  mutable std::vector<std::uint32_t> hit_;
+  mutable std::vector<std::uint32_t> hit_;  // the hits' store indices
   Vec3 centre_{};
   double radius_ = -1.0, pad_ = 0.0;
   bool scatter_ = false;

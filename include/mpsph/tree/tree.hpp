@@ -93,6 +93,24 @@ struct TreeInput {
   std::span<const double> h;       // SPH support radius of the gas, size n_gas (or empty: 0)
 };
 
+// Gas particles collected by Tree::collect_gas, as a structure of arrays
+// (so that scans over them vectorise): tree positions, h^2, store index.
+// The arrays are kept at their capacity and only the first n entries hold
+// candidates, so that a gather writes each leaf without branches or
+// per-element checks, and a reused buffer allocates nothing.
+struct GasCandidates {
+  std::vector<double> x, y, z, hh;
+  std::vector<std::uint32_t> j;
+  std::size_t n = 0;
+  // Room for `more` entries past n.
+  void reserve_more(std::size_t more) {
+    if (n + more <= j.size()) return;
+    const std::size_t cap = std::max<std::size_t>(2 * (n + more), 256);
+    for (auto* v : {&x, &y, &z, &hh}) v->resize(cap);
+    j.resize(cap);
+  }
+};
+
 struct TreeOptions {
   int bucket = 16;          // max particles per leaf (except finest-level cells) (16: see docs/performance.md)
   double box_size = 0.0;    // > 0: periodic cube, neighbour searches use the minimum image
@@ -133,13 +151,12 @@ class Tree {
   template <class F>
   void for_each_pair_candidate(const Vec3& x, double h, F&& f) const;
 
-  // sink(x_j, h_j, j), in walk order, for every gas particle j with
+  // Appends to `out`, in walk order, every gas particle j with
   // |x_j - c| < r, or, with `scatter`, with |x_j - c| < max(r, h_j + pad):
   // the candidates of every gather query (x, h) with |x - c| + h <= r, and
   // with `scatter` of every pair query with also |x - c| <= pad (GasGroup).
   // x_j and h_j are the tree's copies, which its own queries use.
-  template <class Sink>
-  void collect_gas(const Vec3& c, double r, double pad, bool scatter, Sink&& sink) const;
+  void collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const;
 
   // Minimum-image coordinate difference (the difference itself when not periodic).
   double minimum_image(double d) const { return wrap(d); }
@@ -206,6 +223,9 @@ class Tree {
   // box is nearer to x than sqrt(node_r2(node)); the callers apply the exact test.
   template <class NodeR2, class Visit>
   void walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const;
+  // visit(first, end) for the curve range of each such leaf (gas and other particles).
+  template <class NodeR2, class VisitRange>
+  void walk_gas_leaves_ranges(const Vec3& x, NodeR2&& node_r2, VisitRange&& visit) const;
 
   // What a checkpoint holds (the build's scratch, keys_ and ext_*, is not needed).
   template <class Self, class F>
@@ -261,6 +281,26 @@ void Tree::walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const
   }
 }
 
+template <class NodeR2, class VisitRange>
+void Tree::walk_gas_leaves_ranges(const Vec3& x, NodeR2&& node_r2, VisitRange&& visit) const {
+  const std::uint32_t nn = static_cast<std::uint32_t>(search_.size());
+  std::uint32_t n = 0;
+  while (n < nn) {
+    const SearchNode& nd = search_[n];
+    const std::uint32_t next = nd.next & ~SearchNode::kLeaf;
+    if (gas_box_dist2(nd, x) >= node_r2(nd)) {
+      n = next;
+      continue;
+    }
+    if (!(nd.next & SearchNode::kLeaf)) {
+      ++n;
+      continue;
+    }
+    visit(nd.first, nd.first + search_count_[n]);
+    n = next;
+  }
+}
+
 template <class F>
 void Tree::for_each_in_sphere(const Vec3& x, double r, F&& f) const {
   const double r2 = r * r;
@@ -287,19 +327,34 @@ void Tree::for_each_pair_candidate(const Vec3& x, double h, F&& f) const {
       });
 }
 
-template <class Sink>
-void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, Sink&& sink) const {
-  const auto reach = [&](double h) { return scatter ? std::max(r, h + pad) : r; };
-  walk_gas_leaves(
+inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
+  const double r2 = r * r;
+  walk_gas_leaves_ranges(
       c,
       [&](const SearchNode& nd) {
-        const double m = reach(nd.hmax);
+        const double m = scatter ? std::max(r, nd.hmax + pad) : r;
         return m * m;
       },
-      [&](std::uint32_t k) {
-        const Vec3 dx{wrap(pos_[k][0] - c[0]), wrap(pos_[k][1] - c[1]), wrap(pos_[k][2] - c[2])};
-        const double lim = reach(h_[k]);
-        if (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < lim * lim) sink(pos_[k], h_[k], order_[k]);
+      [&](std::uint32_t first, std::uint32_t end) {
+        out.reserve_more(end - first);
+        double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.hh.data();
+        std::uint32_t* oj = out.j.data();
+        std::size_t n = out.n;
+        // Every particle is written at slot n; the slot is kept (n advances)
+        // when it passes the test, so the loop has no data-dependent branch.
+        for (std::uint32_t k = first; k < end; ++k) {
+          const double a = wrap(pos_[k][0] - c[0]), b = wrap(pos_[k][1] - c[1]), d = wrap(pos_[k][2] - c[2]);
+          const double h = h_[k];
+          const double lim = scatter ? std::max(r, h + pad) : r;
+          ox[n] = pos_[k][0];
+          oy[n] = pos_[k][1];
+          oz[n] = pos_[k][2];
+          oh[n] = h * h;
+          oj[n] = order_[k];
+          const bool keep = (a * a + b * b + d * d < (scatter ? lim * lim : r2)) & (order_[k] < n_gas_);
+          n += keep;
+        }
+        out.n = n;
       });
 }
 
