@@ -25,9 +25,48 @@
 
 namespace mpsph::tree {
 
+// The gas around a block of nearby groups, collected by one tree walk: each
+// group of the block then selects its own candidates from this list
+// (Tree::filter_gas), a vectorised pass, instead of walking the tree again.
+class GasRegion {
+ public:
+  // collect_gas(centre, radius, pad, scatter).
+  void gather(const Tree& tree, const Vec3& centre, double radius, double pad, bool scatter) {
+    c_.n = 0;
+    tree.collect_gas(centre, radius, pad, scatter, c_);
+    centre_ = centre;
+    radius_ = radius;
+    pad_ = pad;
+    scatter_ = scatter;
+  }
+  void clear() { radius_ = -1.0; }
+  // Whether the list holds every particle of collect_gas(c, r, pad, scatter)
+  // (Tree::filter_gas), with room for the rounding of the distance.
+  bool covers(const Tree& tree, const Vec3& c, double r, double pad, bool scatter) const {
+    if (radius_ < 0.0 || (scatter && !scatter_)) return false;
+    const double d0 = tree.minimum_image(c[0] - centre_[0]);
+    const double d1 = tree.minimum_image(c[1] - centre_[1]);
+    const double d2 = tree.minimum_image(c[2] - centre_[2]);
+    const double d = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2) * (1.0 + 1e-12);
+    if (d + r > radius_ * (1.0 - 1e-12)) return false;
+    return !scatter || d + pad <= pad_ * (1.0 - 1e-12);
+  }
+  const GasCandidates& candidates() const { return c_; }
+
+ private:
+  GasCandidates c_;
+  Vec3 centre_{};
+  double radius_ = -1.0, pad_ = 0.0;
+  bool scatter_ = false;
+};
+
 class GasGroup {
  public:
   explicit GasGroup(const Tree& tree) : tree_(&tree) {}
+
+  // Gathers are selected from `region` when it covers them (nullptr: always
+  // from the tree). The region must outlive the gathers.
+  void use_region(const GasRegion* region) { region_ = region; }
 
   // For gather queries (x, h) of targets within `extent` of `centre` with
   // h <= h_reach.
@@ -43,8 +82,11 @@ class GasGroup {
   void clear() {
     c_.n = 0;
     radius_ = -1.0;
+    from_region_ = false;
   }
   std::size_t size() const { return c_.n; }
+  // Whether the last gather was selected from the region (tests, benchmarks).
+  bool from_region() const { return from_region_; }
 
   template <class F>
   void for_each_in_sphere(const Vec3& x, double r, F&& f) const {
@@ -68,7 +110,11 @@ class GasGroup {
     scatter_ = scatter;
     const double r = radius * (1.0 + 2.0 * kSlack);
     const double p = pad * (1.0 + 2.0 * kSlack) + kSlack * radius;
-    tree_->collect_gas(centre, r, p, scatter, c_);
+    from_region_ = region_ && region_->covers(*tree_, centre, r, p, scatter);
+    if (from_region_)
+      tree_->filter_gas(region_->candidates(), centre, r, p, scatter, c_);
+    else
+      tree_->collect_gas(centre, r, p, scatter, c_);
     radius_ = radius;
     pad_ = pad;
     const std::size_t n = c_.n;
@@ -168,12 +214,13 @@ class GasGroup {
   }
 
   const Tree* tree_;
+  const GasRegion* region_ = nullptr;
   GasCandidates c_;
   mutable std::vector<double> dx_, dy_, dz_, d2_;  // scan scratch
   mutable std::vector<std::uint32_t> hit_;  // the hits' store indices
   Vec3 centre_{};
   double radius_ = -1.0, pad_ = 0.0;
-  bool scatter_ = false;
+  bool scatter_ = false, from_region_ = false;
 };
 
 // Groups of targets: runs of targets consecutive along the tree's
@@ -277,29 +324,120 @@ inline TargetRuns target_runs(const Tree& tree, std::span<const Vec3> pos, std::
   return out;
 }
 
+// Blocks of consecutive runs whose groups take their candidates from one
+// region (GasRegion): up to kBlockRuns runs whose centres lie within a box of
+// half-diagonal kBlockExtent * (smallest run hmax) and whose hmax differ by at
+// most kBlockHRatio. The region's radius and pad cover every group of the
+// block, so its one tree walk replaces theirs (docs/performance.md).
+inline constexpr std::size_t kBlockRuns = 16;
+inline constexpr double kBlockExtent = 1.0;
+inline constexpr double kBlockHRatio = 1.5;
+
+struct RunBlock {
+  std::size_t begin, end;  // range of runs
+  Vec3 centre;
+  double radius, pad;      // radius < 0: no region (a block of one group)
+};
+
+inline std::vector<RunBlock> run_blocks(const Tree& tree, const std::vector<TargetRun>& runs, bool pairs) {
+  const auto grouped = [&](std::size_t r) { return runs[r].end - runs[r].begin > 1; };
+  std::vector<RunBlock> blocks;
+  std::size_t a = 0;
+  while (a < runs.size()) {
+    std::size_t b = a;
+    std::size_t n_grouped = 0;
+    Vec3 x0{}, lo{}, hi{};
+    double hmax = 0.0, hmin = 0.0;
+    for (; b < runs.size() && b - a < kBlockRuns; ++b) {
+      if (!grouped(b)) continue;  // a lone target walks the tree; it does not shape the block
+      const TargetRun& run = runs[b];
+      if (n_grouped == 0) {
+        x0 = run.centre;
+        hmax = hmin = run.hmax;
+        ++n_grouped;
+        continue;
+      }
+      Vec3 nlo = lo, nhi = hi;
+      for (int k = 0; k < 3; ++k) {
+        const double d = tree.minimum_image(run.centre[k] - x0[k]);
+        nlo[k] = std::min(nlo[k], d);
+        nhi[k] = std::max(nhi[k], d);
+      }
+      const double hM = std::max(hmax, run.hmax), hm = std::min(hmin, run.hmax);
+      if (hM > kBlockHRatio * hm) break;
+      const double ex = nhi[0] - nlo[0], ey = nhi[1] - nlo[1], ez = nhi[2] - nlo[2];
+      if (0.25 * (ex * ex + ey * ey + ez * ez) > kBlockExtent * kBlockExtent * hm * hm) break;
+      lo = nlo;
+      hi = nhi;
+      hmax = hM;
+      hmin = hm;
+      ++n_grouped;
+    }
+    RunBlock blk{a, b, {}, -1.0, 0.0};
+    if (n_grouped > 1) {
+      blk.centre = {x0[0] + 0.5 * (lo[0] + hi[0]), x0[1] + 0.5 * (lo[1] + hi[1]), x0[2] + 0.5 * (lo[2] + hi[2])};
+      double radius = 0.0, pad = 0.0;
+      for (std::size_t r = a; r < b; ++r) {
+        if (!grouped(r)) continue;
+        const TargetRun& run = runs[r];
+        const double d0 = tree.minimum_image(run.centre[0] - blk.centre[0]);
+        const double d1 = tree.minimum_image(run.centre[1] - blk.centre[1]);
+        const double d2 = tree.minimum_image(run.centre[2] - blk.centre[2]);
+        const double d = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+        radius = std::max(radius, d + run.extent + (pairs ? 1.0 : kGroupReach) * run.hmax);
+        pad = std::max(pad, d + run.extent);
+      }
+      // Margins well above the groups' own rounding slack (GasGroup::gather).
+      blk.radius = radius * (1.0 + 1e-6);
+      blk.pad = pad * (1.0 + 1e-6) + 1e-6 * blk.radius;
+    }
+    blocks.push_back(blk);
+    a = b;
+  }
+  return blocks;
+}
+
 // body(finder, k) for every target i = targets[k], where finder answers i's queries
 // exactly as `tree` would (gather spheres, or with `pairs` pair queries);
 // targets with no valid h yet, or alone in their run, use the tree itself.
-// With `threads`, the runs are shared between the threads (core/threads.hpp):
-// body must then write only what belongs to target k.
+// With `threads`, the blocks of runs are shared between the threads
+// (core/threads.hpp): body must then write only what belongs to target k.
 template <class Body>
 void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
                    std::span<const std::size_t> targets, bool pairs, bool threads, Body&& body) {
   const TargetRuns tr = target_runs(tree, pos, h, targets);
   const std::vector<TargetRun>& runs = tr.runs;
-  const auto visit = [&](GasGroup& group, std::size_t r) {
-    const TargetRun& run = runs[r];
-    if (run.end - run.begin == 1) return body(tree, std::size_t(tr.seq[run.begin]));
-    if (pairs) group.gather_pairs(run.centre, run.extent, run.hmax);
-    else group.gather_spheres(run.centre, run.extent, kGroupReach * run.hmax);
-    for (std::size_t m = run.begin; m < run.end; ++m) body(group, std::size_t(tr.seq[m]));
+  const std::vector<RunBlock> blocks = run_blocks(tree, runs, pairs);
+  struct Scratch {
+    GasRegion region;
+    GasGroup group;
   };
+  const auto visit = [&](Scratch& s, std::size_t bi) {
+    const RunBlock& blk = blocks[bi];
+    if (blk.radius > 0.0) {
+      s.region.gather(tree, blk.centre, blk.radius, blk.pad, pairs);
+      s.group.use_region(&s.region);
+    } else {
+      s.group.use_region(nullptr);
+    }
+    for (std::size_t r = blk.begin; r < blk.end; ++r) {
+      const TargetRun& run = runs[r];
+      if (run.end - run.begin == 1) {
+        body(tree, std::size_t(tr.seq[run.begin]));
+        continue;
+      }
+      if (pairs) s.group.gather_pairs(run.centre, run.extent, run.hmax);
+      else s.group.gather_spheres(run.centre, run.extent, kGroupReach * run.hmax);
+      for (std::size_t m = run.begin; m < run.end; ++m) body(s.group, std::size_t(tr.seq[m]));
+    }
+  };
+  const auto make = [&] { return Scratch{GasRegion{}, GasGroup(tree)}; };
   if (threads) {
-    parallel_for(runs.size(), [&] { return GasGroup(tree); }, visit);
+    parallel_for(blocks.size(), make, visit);
     return;
   }
-  GasGroup group(tree);
-  for (std::size_t r = 0; r < runs.size(); ++r) visit(group, r);
+  Scratch s = make();
+  for (std::size_t b = 0; b < blocks.size(); ++b) visit(s, b);
 }
 
 }  // namespace mpsph::tree

@@ -32,6 +32,9 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 #include "mpsph/core/particles.hpp"
 #include "mpsph/domain/peano.hpp"
@@ -99,14 +102,14 @@ struct TreeInput {
 // candidates, so that a gather writes each leaf without branches or
 // per-element checks, and a reused buffer allocates nothing.
 struct GasCandidates {
-  std::vector<double> x, y, z, hh;
+  std::vector<double> x, y, z, h, hh;
   std::vector<std::uint32_t> j;
   std::size_t n = 0;
   // Room for `more` entries past n.
   void reserve_more(std::size_t more) {
     if (n + more <= j.size()) return;
     const std::size_t cap = std::max<std::size_t>(2 * (n + more), 256);
-    for (auto* v : {&x, &y, &z, &hh}) v->resize(cap);
+    for (auto* v : {&x, &y, &z, &h, &hh}) v->resize(cap);
     j.resize(cap);
   }
 };
@@ -157,6 +160,13 @@ class Tree {
   // with `scatter` of every pair query with also |x - c| <= pad (GasGroup).
   // x_j and h_j are the tree's copies, which its own queries use.
   void collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const;
+  // The same selection made from `from` instead of the tree: the candidates
+  // of `from` that collect_gas(c, r, pad, scatter) would give, in their
+  // order. Equal to collect_gas when `from` holds all of those (a list
+  // collected by collect_gas around a centre C with radius R and pad P such
+  // that |c - C| + r <= R and, with scatter, |c - C| + pad <= P).
+  void filter_gas(const GasCandidates& from, const Vec3& c, double r, double pad, bool scatter,
+                  GasCandidates& out) const;
 
   // Minimum-image coordinate difference (the difference itself when not periodic).
   double minimum_image(double d) const { return wrap(d); }
@@ -337,7 +347,7 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
       },
       [&](std::uint32_t first, std::uint32_t end) {
         out.reserve_more(end - first);
-        double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.hh.data();
+        double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
         std::uint32_t* oj = out.j.data();
         std::size_t n = out.n;
         // Every particle is written at slot n; the slot is kept (n advances)
@@ -349,13 +359,78 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
           ox[n] = pos_[k][0];
           oy[n] = pos_[k][1];
           oz[n] = pos_[k][2];
-          oh[n] = h * h;
+          oh[n] = h;
+          ohh[n] = h * h;
           oj[n] = order_[k];
           const bool keep = (a * a + b * b + d * d < (scatter ? lim * lim : r2)) & (order_[k] < n_gas_);
           n += keep;
         }
         out.n = n;
       });
+}
+
+inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r, double pad, bool scatter,
+                             GasCandidates& out) const {
+  out.n = 0;
+  out.reserve_more(from.n);
+  const std::size_t n = from.n;
+  const double *px = from.x.data(), *py = from.y.data(), *pz = from.z.data(), *ph = from.h.data(),
+               *phh = from.hh.data();
+  const std::uint32_t* pj = from.j.data();
+  double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
+  std::uint32_t* oj = out.j.data();
+  const double r2 = r * r;
+  std::size_t m = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  // Eight at a time with collect_gas's operations: wrap as two selects (the
+  // second can only fire when the first did not), std::max(r, h + pad) as
+  // (r < h + pad) ? h + pad : r, (a*a + b*b) + d*d.
+  const bool periodic = box_ > 0.0;
+  const __m512d vbox = _mm512_set1_pd(box_), vhalf = _mm512_set1_pd(half_box_), vmhalf = _mm512_set1_pd(-half_box_);
+  const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
+  const __m512d vr = _mm512_set1_pd(r), vr2 = _mm512_set1_pd(r2), vpad = _mm512_set1_pd(pad);
+  const auto vwrap = [&](__m512d d) {
+    if (periodic) {
+      d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, vhalf, _CMP_GT_OQ), d, vbox);
+      d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, vmhalf, _CMP_LT_OQ), d, vbox);
+    }
+    return d;
+  };
+  for (std::size_t k = 0; k < n; k += 8) {
+    const __mmask8 live = n - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (n - k)) - 1u);
+    const __m512d x = _mm512_maskz_loadu_pd(live, px + k), y = _mm512_maskz_loadu_pd(live, py + k),
+                  z = _mm512_maskz_loadu_pd(live, pz + k), h = _mm512_maskz_loadu_pd(live, ph + k);
+    const __m512d a = vwrap(_mm512_sub_pd(x, c0)), b = vwrap(_mm512_sub_pd(y, c1)), d = vwrap(_mm512_sub_pd(z, c2));
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(d, d));
+    __m512d lim2 = vr2;
+    if (scatter) {
+      const __m512d hp = _mm512_add_pd(h, vpad);
+      const __m512d lim = _mm512_mask_mov_pd(vr, _mm512_cmp_pd_mask(vr, hp, _CMP_LT_OQ), hp);
+      lim2 = _mm512_mul_pd(lim, lim);
+    }
+    const __mmask8 keep = _mm512_mask_cmp_pd_mask(live, d2, lim2, _CMP_LT_OQ);
+    _mm512_mask_compressstoreu_pd(ox + m, keep, x);
+    _mm512_mask_compressstoreu_pd(oy + m, keep, y);
+    _mm512_mask_compressstoreu_pd(oz + m, keep, z);
+    _mm512_mask_compressstoreu_pd(oh + m, keep, h);
+    _mm512_mask_compressstoreu_pd(ohh + m, keep, _mm512_maskz_loadu_pd(live, phh + k));
+    _mm256_mask_compressstoreu_epi32(oj + m, keep, _mm256_maskz_loadu_epi32(live, pj + k));
+    m += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+#else
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = wrap(px[k] - c[0]), b = wrap(py[k] - c[1]), d = wrap(pz[k] - c[2]);
+    const double lim = scatter ? std::max(r, ph[k] + pad) : r;
+    ox[m] = px[k];
+    oy[m] = py[k];
+    oz[m] = pz[k];
+    oh[m] = ph[k];
+    ohh[m] = phh[k];
+    oj[m] = pj[k];
+    m += a * a + b * b + d * d < (scatter ? lim * lim : r2);
+  }
+#endif
+  out.n = m;
 }
 
 }  // namespace mpsph::tree

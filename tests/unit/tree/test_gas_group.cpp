@@ -71,11 +71,14 @@ void check_grouped_equals_tree(double box) {
   for (std::size_t i = 0; i < gas.pos.size(); i += 2) targets.push_back(i);
   for (const bool pairs : {false, true}) {
     std::vector<int> visits(gas.pos.size(), 0);
-    std::size_t served_by_groups = 0, grown = 0;
+    std::size_t served_by_groups = 0, served_by_regions = 0, grown = 0;
     visit_targets(t, gas.pos, gas.h, targets, pairs, /*threads=*/false, [&](const auto& near, std::size_t k) {
       const std::size_t i = targets[k];
       ++visits[i];
-      if constexpr (std::is_same_v<std::decay_t<decltype(near)>, GasGroup>) ++served_by_groups;
+      if constexpr (std::is_same_v<std::decay_t<decltype(near)>, GasGroup>) {
+        ++served_by_groups;
+        served_by_regions += near.from_region();
+      }
       if (pairs) {
         ASSERT_EQ(pair_hits(near, gas.pos[i], gas.h[i]), pair_hits(t, gas.pos[i], gas.h[i])) << "target " << i;
       } else {
@@ -92,6 +95,8 @@ void check_grouped_equals_tree(double box) {
     EXPECT_EQ(std::count(visits.begin(), visits.end(), 1), static_cast<long>(targets.size()));
     // The groups must actually serve most targets, or nothing is tested.
     EXPECT_GT(served_by_groups, targets.size() / 2) << (pairs ? "pairs" : "spheres");
+    // ... and most groups take their candidates from a block's region.
+    EXPECT_GT(served_by_regions, served_by_groups / 2) << (pairs ? "pairs" : "spheres");
     if (!pairs) {
       EXPECT_GT(grown, 0u);
     }
@@ -171,3 +176,59 @@ TEST(GasGroup, QueriesOutsideTheGatheredRegionGoToTheTree) {
   EXPECT_EQ(group.size(), 0u);
   EXPECT_EQ(pair_hits(group, c, 0.03), pair_hits(t, c, 0.03));
 }
+
+namespace {
+// A region's selections (Tree::filter_gas) equal the tree's own gathers,
+// entry for entry, whenever the region covers them; near the faces of a
+// periodic box the minimum image is exercised.
+void check_region_selections_equal_tree_gathers(double box) {
+  const Gas gas = make_gas(4000, box, 13);
+  Tree t;
+  t.build(TreeInput{gas.pos, {}, {}, gas.pos.size(), gas.h}, {16, box, false});
+  const Vec3 centre = box > 0 ? Vec3{0.98, 0.5, 0.02} : Vec3{0.45, 0.5, 0.55};
+  const double radius = 0.25, pad = 0.08;
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(-0.04, 0.04), ur(0.0, 0.2), up(0.0, 0.04);
+  for (const bool region_scatter : {false, true}) {
+    GasRegion region;
+    region.gather(t, centre, radius, pad, region_scatter);
+    ASSERT_GT(region.candidates().n, 100u);
+    std::size_t covered = 0;
+    for (int k = 0; k < 400; ++k) {
+      const Vec3 c{centre[0] + u(rng), centre[1] + u(rng), centre[2] + u(rng)};
+      const double r = ur(rng), p = up(rng);
+      for (const bool scatter : {false, true}) {
+        if (!region.covers(t, c, r, p, scatter)) {
+          // Only a selection the region cannot answer may be refused.
+          const double d = std::sqrt(std::pow(t.minimum_image(c[0] - centre[0]), 2) +
+                                     std::pow(t.minimum_image(c[1] - centre[1]), 2) +
+                                     std::pow(t.minimum_image(c[2] - centre[2]), 2));
+          EXPECT_TRUE(d + r > radius * (1 - 1e-9) || (scatter && (!region_scatter || d + p > pad * (1 - 1e-9))));
+          continue;
+        }
+        ++covered;
+        GasCandidates from_tree, from_region;
+        t.collect_gas(c, r, p, scatter, from_tree);
+        t.filter_gas(region.candidates(), c, r, p, scatter, from_region);
+        ASSERT_EQ(from_region.n, from_tree.n) << k;
+        for (std::size_t m = 0; m < from_tree.n; ++m) {
+          ASSERT_EQ(from_region.j[m], from_tree.j[m]) << k << " " << m;
+          ASSERT_EQ(from_region.x[m], from_tree.x[m]);
+          ASSERT_EQ(from_region.y[m], from_tree.y[m]);
+          ASSERT_EQ(from_region.z[m], from_tree.z[m]);
+          ASSERT_EQ(from_region.h[m], from_tree.h[m]);
+          ASSERT_EQ(from_region.hh[m], from_tree.hh[m]);
+        }
+      }
+    }
+    EXPECT_GT(covered, 200u);
+    // Beyond its radius the region refuses.
+    EXPECT_FALSE(region.covers(t, centre, radius * 1.01, 0.0, false));
+    EXPECT_FALSE(region.covers(t, Vec3{centre[0] + 0.02, centre[1], centre[2]}, radius - 0.01, 0.0, false));
+  }
+}
+
+}  // namespace
+
+TEST(GasRegion, SelectionsEqualTreeGathersOpenBox) { check_region_selections_equal_tree_gathers(0.0); }
+TEST(GasRegion, SelectionsEqualTreeGathersPeriodicBox) { check_region_selections_equal_tree_gathers(1.0); }
