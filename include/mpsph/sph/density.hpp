@@ -75,34 +75,96 @@ struct DensitySums {
   std::size_t n_ngb = 0;  // neighbours other than the particle itself
 };
 
+// One pass's neighbours (r < H, not excluded, j != i) with the fields of j
+// the sums read, as arrays: the kernel terms are evaluated for all of them in
+// one vectorised loop and summed in neighbour order afterwards, so the sums
+// are those of a neighbour-by-neighbour loop, bit for bit. Kept per thread.
+struct DensityPairs {
+  std::vector<double> dx, dy, dz, r2, m, vx, vy, vz;
+  std::vector<double> w, dwdh, fdiv, fcx, fcy, fcz;  // per-neighbour terms
+  std::size_t n = 0;
+  void reserve_more() {
+    if (n < dx.size()) return;
+    const std::size_t cap = std::max<std::size_t>(2 * dx.size(), 64);
+    for (auto* v : {&dx, &dy, &dz, &r2, &m, &vx, &vy, &vz, &w, &dwdh, &fdiv, &fcx, &fcy, &fcz}) v->resize(cap);
+  }
+};
+
+// The terms m_j W, m_j dW/dH and, for r > 0, m_j W'/r times -(dx . dv) and
+// -(dx x dv) for every neighbour of b, at support h and velocity vi.
+inline void density_pair_terms(DensityPairs& b, double h, const Vec3& vi) {
+  const std::size_t n = b.n;
+  const double vi0 = vi[0], vi1 = vi[1], vi2 = vi[2];
+  const double* __restrict bdx = b.dx.data();
+  const double* __restrict bdy = b.dy.data();
+  const double* __restrict bdz = b.dz.data();
+  const double* __restrict br2 = b.r2.data();
+  const double* __restrict bm = b.m.data();
+  const double* __restrict bvx = b.vx.data();
+  const double* __restrict bvy = b.vy.data();
+  const double* __restrict bvz = b.vz.data();
+  double* __restrict ow = b.w.data();
+  double* __restrict odwdh = b.dwdh.data();
+  double* __restrict odiv = b.fdiv.data();
+  double* __restrict ocx = b.fcx.data();
+  double* __restrict ocy = b.fcy.data();
+  double* __restrict ocz = b.fcz.data();
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = std::sqrt(br2[k]);
+    const double mj = bm[k];
+    ow[k] = mj * kernel::w(r, h);
+    odwdh[k] = mj * kernel::dw_dh(r, h);
+    // r_ij = x_i - x_j = -dx
+    const double dv0 = vi0 - bvx[k], dv1 = vi1 - bvy[k], dv2 = vi2 - bvz[k];
+    const double fac = mj * kernel::dw_dr(r, h) / r;
+    const double dx0 = bdx[k], dx1 = bdy[k], dx2 = bdz[k];
+    odiv[k] = fac * -(dx0 * dv0 + dx1 * dv1 + dx2 * dv2);
+    ocx[k] = fac * -(dx1 * dv2 - dx2 * dv1);
+    ocy[k] = fac * -(dx2 * dv0 - dx0 * dv2);
+    ocz[k] = fac * -(dx0 * dv1 - dx1 * dv0);
+  }
+}
+
 template <class Finder, class Excl>
 DensitySums density_sums(const GasState& g, const Finder& finder, std::size_t i, double h, const Excl& excl) {
   DensitySums s;
   s.rho = g.mass[i] * kernel::w(0.0, h);
   s.drho_dh = g.mass[i] * kernel::dw_dh(0.0, h);
-  const Vec3& vi = g.vel[i];
   const double h2 = h * h;
+  thread_local DensityPairs b;
+  b.n = 0;
   finder.for_each_in_sphere(g.pos[i], h, [&](auto jj, const Vec3& dx, double r2) {
     const auto j = static_cast<std::size_t>(jj);
     if (j >= g.n || j == i || r2 >= h2) return;
     if constexpr (Excl::enabled) {
       if (excl(i, j)) return;
     }
-    const double r = std::sqrt(r2);
-    const double mj = g.mass[j];
-    s.rho += mj * kernel::w(r, h);
-    s.drho_dh += mj * kernel::dw_dh(r, h);
-    ++s.n_ngb;
-    if (r > 0.0) {
-      // r_ij = x_i - x_j = -dx
-      const Vec3 dv{vi[0] - g.vel[j][0], vi[1] - g.vel[j][1], vi[2] - g.vel[j][2]};
-      const double fac = mj * kernel::dw_dr(r, h) / r;
-      s.div += fac * -(dx[0] * dv[0] + dx[1] * dv[1] + dx[2] * dv[2]);
-      s.curl[0] += fac * -(dx[1] * dv[2] - dx[2] * dv[1]);
-      s.curl[1] += fac * -(dx[2] * dv[0] - dx[0] * dv[2]);
-      s.curl[2] += fac * -(dx[0] * dv[1] - dx[1] * dv[0]);
-    }
+    b.reserve_more();
+    const std::size_t k = b.n++;
+    b.dx[k] = dx[0];
+    b.dy[k] = dx[1];
+    b.dz[k] = dx[2];
+    b.r2[k] = r2;
+    b.m[k] = g.mass[j];
+    b.vx[k] = g.vel[j][0];
+    b.vy[k] = g.vel[j][1];
+    b.vz[k] = g.vel[j][2];
   });
+  density_pair_terms(b, h, g.vel[i]);
+  // In neighbour order; a coincident neighbour (r = 0) has no line of
+  // centres and adds to the density only.
+  for (std::size_t k = 0; k < b.n; ++k) {
+    s.rho += b.w[k];
+    s.drho_dh += b.dwdh[k];
+    if (b.r2[k] > 0.0) {
+      s.div += b.fdiv[k];
+      s.curl[0] += b.fcx[k];
+      s.curl[1] += b.fcy[k];
+      s.curl[2] += b.fcz[k];
+    }
+  }
+  s.n_ngb = b.n;
   return s;
 }
 

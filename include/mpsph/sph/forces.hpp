@@ -50,6 +50,78 @@ struct ForceReport {
 
 namespace detail {
 inline double pressure_term(double f, double p, double rho) { return f * p / (rho * rho); }
+
+// One target's interacting neighbours (r > 0, not excluded) with the fields
+// of j the pair terms read, as arrays: the terms are then evaluated for all
+// pairs in one vectorised loop and summed in neighbour order afterwards, so
+// the sums are those of a pair-by-pair loop, bit for bit. Kept per thread.
+struct ForcePairs {
+  std::vector<double> dx, dy, dz, r2, h, rho, c, fb, term, m, vx, vy, vz, dt;
+  // The loop's results per pair.
+  std::vector<double> fac, dadt, vsig, limited;  // limited: 1 where the viscosity limiter bit
+  std::size_t n = 0;
+  void reserve_more() {
+    if (n < dx.size()) return;
+    const std::size_t cap = std::max<std::size_t>(2 * dx.size(), 64);
+    for (auto* v : {&dx, &dy, &dz, &r2, &h, &rho, &c, &fb, &term, &m, &vx, &vy, &vz, &dt, &fac, &dadt, &vsig, &limited})
+      v->resize(cap);
+  }
+};
+
+// The per-pair terms of target i (h, rho, c, m, pressure term, Balsara
+// factor, velocity, step) against every pair of b: the expressions of the
+// pair-by-pair form with each branch a select, vectorised over the pairs.
+template <bool kLimiter>
+void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double mi, double termi, double fbi,
+                      const Vec3& vi, double art_visc, double dti) {
+  const std::size_t np = b.n;
+  const double vi0 = vi[0], vi1 = vi[1], vi2 = vi[2];
+  const double* __restrict bdx = b.dx.data();
+  const double* __restrict bdy = b.dy.data();
+  const double* __restrict bdz = b.dz.data();
+  const double* __restrict br2 = b.r2.data();
+  const double* __restrict bh = b.h.data();
+  const double* __restrict brho = b.rho.data();
+  const double* __restrict bc = b.c.data();
+  const double* __restrict bfb = b.fb.data();
+  const double* __restrict bterm = b.term.data();
+  const double* __restrict bm = b.m.data();
+  const double* __restrict bvx = b.vx.data();
+  const double* __restrict bvy = b.vy.data();
+  const double* __restrict bvz = b.vz.data();
+  const double* __restrict bdt = b.dt.data();
+  double* __restrict bfac = b.fac.data();
+  double* __restrict bdadt = b.dadt.data();
+  double* __restrict bvsig = b.vsig.data();
+  double* __restrict blim = b.limited.data();
+#pragma omp simd
+  for (std::size_t m = 0; m < np; ++m) {
+    const double r = std::sqrt(br2[m]);
+    const double dwi = kernel::dw_dr(r, hi);
+    const double dwj = kernel::dw_dr(r, bh[m]);
+    const double dw_mean = 0.5 * (dwi + dwj);
+    // r_ij = -dx, v_ij = v_i - v_j
+    const double dv0 = vi0 - bvx[m], dv1 = vi1 - bvy[m], dv2 = vi2 - bvz[m];
+    const double vdotr = -(bdx[m] * dv0 + bdy[m] * dv1 + bdz[m] * dv2);
+    const double w = vdotr < 0.0 ? vdotr / r : 0.0;
+    const double vsig = ci + bc[m] - 3.0 * w;
+    const double rho_mean = 0.5 * (rhoi + brho[m]);
+    double visc = w < 0.0 ? -0.5 * art_visc * vsig * w / rho_mean * 0.5 * (fbi + bfb[m]) : 0.0;
+    double lim = 0.0;
+    if constexpr (kLimiter) {
+      const double dt = std::max(dti, bdt[m]);
+      const double dws = dwi + dwj;
+      const double cap = vdotr / ((mi + bm[m]) * dws * r * dt);
+      const bool bites = w < 0.0 && dt > 0.0 && dws < 0.0 && cap < visc;
+      visc = bites ? cap : visc;
+      lim = bites ? 1.0 : 0.0;
+    }
+    bfac[m] = bm[m] * ((termi * dwi + bterm[m] * dwj) + visc * dw_mean) / r;
+    bdadt[m] = bm[m] * visc * dw_mean * vdotr / r;
+    bvsig[m] = vsig;
+    blim[m] = lim;
+  }
+}
 }  // namespace detail
 
 template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
@@ -81,6 +153,8 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
     double dadt_sum = 0.0, vsig_max = 0.0, unbalanced_sum = 0.0;
     std::size_t pairs = 0, limited = 0;
 
+    thread_local detail::ForcePairs b;
+    b.n = 0;
     near.for_each_pair_candidate(g.pos[i], hi, [&](auto jj, const Vec3& dx, double r2) {
       const auto j = static_cast<std::size_t>(jj);
       if (j >= g.n || j == i) return;
@@ -100,41 +174,40 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       }
       if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));  // (the limiter's neighbours)
       if (r2 <= 0.0) return;  // coincident particles have no line of centres
-      const double r = std::sqrt(r2);
-      const double dwi = kernel::dw_dr(r, hi);
-      const double dwj = kernel::dw_dr(r, hj);
-      const double dw_mean = 0.5 * (dwi + dwj);
-      // r_ij = -dx, v_ij = v_i - v_j
-      const Vec3 dv{vi[0] - g.vel[j][0], vi[1] - g.vel[j][1], vi[2] - g.vel[j][2]};
-      const double vdotr = -(dx[0] * dv[0] + dx[1] * dv[1] + dx[2] * dv[2]);
-      const double w = vdotr < 0.0 ? vdotr / r : 0.0;
-      const double vsig = ci + g.sound[j] - 3.0 * w;
-      vsig_max = std::max(vsig_max, vsig);
-      double visc = 0.0;
-      if (w < 0.0) {
-        const double rho_mean = 0.5 * (rhoi + g.rho[j]);
-        visc = -0.5 * p.art_visc * vsig * w / rho_mean * 0.5 * (fbi + g.balsara[j]);
-        if (limiter) {
-          const double dt = std::max(dt_gas[i], dt_gas[j]);
-          const double dws = dwi + dwj;
-          if (dt > 0.0 && dws < 0.0) {
-            const double cap = vdotr / ((mi + g.mass[j]) * dws * r * dt);
-            if (cap < visc) {
-              visc = cap;
-              ++limited;
-            }
-          }
-        }
-      }
-      const double termj = detail::pressure_term(g.grad_h[j], g.pressure[j], g.rho[j]);
-      const double fac = g.mass[j] * ((termi * dwi + termj * dwj) + visc * dw_mean) / r;
-      // a_i = -sum m_j [...] grad_i W, grad_i W = W' r_ij / r = -W' dx / r
-      acc[0] += fac * dx[0];
-      acc[1] += fac * dx[1];
-      acc[2] += fac * dx[2];
-      dadt_sum += g.mass[j] * visc * dw_mean * vdotr / r;
-      ++pairs;
+      b.reserve_more();
+      const std::size_t m = b.n++;
+      b.dx[m] = dx[0];
+      b.dy[m] = dx[1];
+      b.dz[m] = dx[2];
+      b.r2[m] = r2;
+      b.h[m] = hj;
+      b.rho[m] = g.rho[j];
+      b.c[m] = g.sound[j];
+      b.fb[m] = g.balsara[j];
+      b.term[m] = detail::pressure_term(g.grad_h[j], g.pressure[j], g.rho[j]);
+      b.m[m] = g.mass[j];
+      b.vx[m] = g.vel[j][0];
+      b.vy[m] = g.vel[j][1];
+      b.vz[m] = g.vel[j][2];
+      b.dt[m] = limiter ? dt_gas[j] : 0.0;
     });
+
+    if (limiter) detail::force_pair_terms<true>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, dt_gas[i]);
+    else detail::force_pair_terms<false>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, 0.0);
+    const std::size_t np = b.n;
+    const double *bdx = b.dx.data(), *bdy = b.dy.data(), *bdz = b.dz.data();
+    const double *bfac = b.fac.data(), *bdadt = b.dadt.data(), *bvsig = b.vsig.data(), *blim = b.limited.data();
+    // a_i = -sum m_j [...] grad_i W, grad_i W = W' r_ij / r = -W' dx / r;
+    // summed in neighbour order.
+    for (std::size_t m = 0; m < np; ++m) {
+      acc[0] += bfac[m] * bdx[m];
+      acc[1] += bfac[m] * bdy[m];
+      acc[2] += bfac[m] * bdz[m];
+      dadt_sum += bdadt[m];
+      vsig_max = std::max(vsig_max, bvsig[m]);
+      limited += blim[m] != 0.0;
+    }
+    pairs = np;
 
     g.acc[i] = acc;
     g.dadt[i] = 0.5 * (p.gamma - 1.0) / std::pow(rhoi, p.gamma - 1.0) * dadt_sum;
