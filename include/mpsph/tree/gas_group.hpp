@@ -117,10 +117,11 @@ class GasGroup {
       tree_->collect_gas(centre, r, p, scatter, c_);
     radius_ = radius;
     pad_ = pad;
-    const std::size_t n = c_.n;
-    if (dx_.size() < n)
-      for (auto* v : {&dx_, &dy_, &dz_, &d2_}) v->resize(c_.j.size());
-    if (hit_.size() < n) hit_.resize(c_.j.size());
+    // Room for every candidate, and 8 more for the scan's whole-vector stores.
+    const std::size_t room = c_.n + 8;
+    if (dx_.size() < room)
+      for (auto* v : {&dx_, &dy_, &dz_, &d2_}) v->resize(c_.j.size() + 8);
+    if (hit_.size() < room) hit_.resize(c_.j.size() + 8);
   }
 
   // f(j, dx, r2) for the candidates with r2 < lim2 (pairs: < max(lim2, h_j^2)),
@@ -168,11 +169,11 @@ class GasGroup {
         lim = _mm512_mask_mov_pd(vlim2, _mm512_cmp_pd_mask(vlim2, hj2, _CMP_LT_OQ), hj2);
       }
       const __mmask8 m = _mm512_mask_cmp_pd_mask(live, d2, lim, _CMP_LT_OQ);
-      _mm512_mask_compressstoreu_pd(ox + nh, m, a);
-      _mm512_mask_compressstoreu_pd(oy + nh, m, b);
-      _mm512_mask_compressstoreu_pd(oz + nh, m, c);
-      _mm512_mask_compressstoreu_pd(od + nh, m, d2);
-      _mm256_mask_compressstoreu_epi32(oj + nh, m, _mm256_maskz_loadu_epi32(live, pj + k));
+      simd::store_packed(ox + nh, m, a);
+      simd::store_packed(oy + nh, m, b);
+      simd::store_packed(oz + nh, m, c);
+      simd::store_packed(od + nh, m, d2);
+      simd::store_packed(oj + nh, m, _mm256_maskz_loadu_epi32(live, pj + k));
       nh += static_cast<std::size_t>(__builtin_popcount(m));
     }
 #else

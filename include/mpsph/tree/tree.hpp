@@ -101,6 +101,19 @@ struct TreeInput {
 // The arrays are kept at their capacity and only the first n entries hold
 // candidates, so that a gather writes each leaf without branches or
 // per-element checks, and a reused buffer allocates nothing.
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+namespace simd {
+// The lanes of v selected by m, packed to the front and stored as a whole
+// vector at p: p needs room for 8 entries, of which the first popcount(m)
+// are kept. (A compress straight to memory is microcoded on AMD Zen 4, about
+// 20 times slower than this compress in a register and a plain store.)
+inline void store_packed(double* p, __mmask8 m, __m512d v) { _mm512_storeu_pd(p, _mm512_maskz_compress_pd(m, v)); }
+inline void store_packed(std::uint32_t* p, __mmask8 m, __m256i v) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_maskz_compress_epi32(m, v));
+}
+}  // namespace simd
+#endif
+
 struct GasCandidates {
   std::vector<double> x, y, z, h, hh;
   std::vector<std::uint32_t> j;
@@ -339,6 +352,23 @@ void Tree::for_each_pair_candidate(const Vec3& x, double h, F&& f) const {
 
 inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
   const double r2 = r * r;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  // The leaf loop below, eight particles at a time (positions gathered from
+  // the Vec3 array), with the same operations (see filter_gas).
+  const bool periodic = box_ > 0.0;
+  const __m512d vbox = _mm512_set1_pd(box_), vhalf = _mm512_set1_pd(half_box_), vmhalf = _mm512_set1_pd(-half_box_);
+  const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
+  const __m512d vr = _mm512_set1_pd(r), vr2 = _mm512_set1_pd(r2), vpad = _mm512_set1_pd(pad);
+  const __m256i stride3 = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  const __m256i vngas = _mm256_set1_epi32(static_cast<int>(n_gas_));
+  const auto vwrap = [&](__m512d d) {
+    if (periodic) {
+      d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, vhalf, _CMP_GT_OQ), d, vbox);
+      d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, vmhalf, _CMP_LT_OQ), d, vbox);
+    }
+    return d;
+  };
+#endif
   walk_gas_leaves_ranges(
       c,
       [&](const SearchNode& nd) {
@@ -346,10 +376,39 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
         return m * m;
       },
       [&](std::uint32_t first, std::uint32_t end) {
-        out.reserve_more(end - first);
+        out.reserve_more(end - first + 8);  // (+8: the packed stores write whole vectors)
         double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
         std::uint32_t* oj = out.j.data();
         std::size_t n = out.n;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+        for (std::uint32_t k = first; k < end; k += 8) {
+          const __mmask8 live = end - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (end - k)) - 1u);
+          const double* base = pos_[k].data();
+          const __m512d zero = _mm512_setzero_pd();
+          const __m512d x = _mm512_mask_i32gather_pd(zero, live, stride3, base, 8);
+          const __m512d y = _mm512_mask_i32gather_pd(zero, live, stride3, base + 1, 8);
+          const __m512d z = _mm512_mask_i32gather_pd(zero, live, stride3, base + 2, 8);
+          const __m512d h = _mm512_maskz_loadu_pd(live, h_.data() + k);
+          const __m256i ord = _mm256_maskz_loadu_epi32(live, order_.data() + k);
+          const __m512d a = vwrap(_mm512_sub_pd(x, c0)), b = vwrap(_mm512_sub_pd(y, c1)), d = vwrap(_mm512_sub_pd(z, c2));
+          const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(d, d));
+          __m512d lim2 = vr2;
+          if (scatter) {
+            const __m512d hp = _mm512_add_pd(h, vpad);
+            const __m512d lim = _mm512_mask_mov_pd(vr, _mm512_cmp_pd_mask(vr, hp, _CMP_LT_OQ), hp);
+            lim2 = _mm512_mul_pd(lim, lim);
+          }
+          const __mmask8 gas = _mm256_mask_cmplt_epu32_mask(live, ord, vngas);
+          const __mmask8 keep = _mm512_mask_cmp_pd_mask(gas, d2, lim2, _CMP_LT_OQ);
+          simd::store_packed(ox + n, keep, x);
+          simd::store_packed(oy + n, keep, y);
+          simd::store_packed(oz + n, keep, z);
+          simd::store_packed(oh + n, keep, h);
+          simd::store_packed(ohh + n, keep, _mm512_mul_pd(h, h));
+          simd::store_packed(oj + n, keep, ord);
+          n += static_cast<std::size_t>(__builtin_popcount(keep));
+        }
+#else
         // Every particle is written at slot n; the slot is kept (n advances)
         // when it passes the test, so the loop has no data-dependent branch.
         for (std::uint32_t k = first; k < end; ++k) {
@@ -365,6 +424,7 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
           const bool keep = (a * a + b * b + d * d < (scatter ? lim * lim : r2)) & (order_[k] < n_gas_);
           n += keep;
         }
+#endif
         out.n = n;
       });
 }
@@ -372,7 +432,7 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
 inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r, double pad, bool scatter,
                              GasCandidates& out) const {
   out.n = 0;
-  out.reserve_more(from.n);
+  out.reserve_more(from.n + 8);  // (+8: the packed stores write whole vectors)
   const std::size_t n = from.n;
   const double *px = from.x.data(), *py = from.y.data(), *pz = from.z.data(), *ph = from.h.data(),
                *phh = from.hh.data();
@@ -409,12 +469,12 @@ inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r,
       lim2 = _mm512_mul_pd(lim, lim);
     }
     const __mmask8 keep = _mm512_mask_cmp_pd_mask(live, d2, lim2, _CMP_LT_OQ);
-    _mm512_mask_compressstoreu_pd(ox + m, keep, x);
-    _mm512_mask_compressstoreu_pd(oy + m, keep, y);
-    _mm512_mask_compressstoreu_pd(oz + m, keep, z);
-    _mm512_mask_compressstoreu_pd(oh + m, keep, h);
-    _mm512_mask_compressstoreu_pd(ohh + m, keep, _mm512_maskz_loadu_pd(live, phh + k));
-    _mm256_mask_compressstoreu_epi32(oj + m, keep, _mm256_maskz_loadu_epi32(live, pj + k));
+    simd::store_packed(ox + m, keep, x);
+    simd::store_packed(oy + m, keep, y);
+    simd::store_packed(oz + m, keep, z);
+    simd::store_packed(oh + m, keep, h);
+    simd::store_packed(ohh + m, keep, _mm512_maskz_loadu_pd(live, phh + k));
+    simd::store_packed(oj + m, keep, _mm256_maskz_loadu_epi32(live, pj + k));
     m += static_cast<std::size_t>(__builtin_popcount(keep));
   }
 #else
