@@ -118,6 +118,13 @@ void Tree::index_search_nodes() {
     s.first = nd.first;
     search_count_[n] = nd.count;
   }
+  // Coordinate arrays for the vectorised leaf loops of the gas searches.
+  for (auto* v : {&px_, &py_, &pz_}) v->resize(pos_.size());
+  for (std::size_t k = 0; k < pos_.size(); ++k) {
+    px_[k] = pos_[k][0];
+    py_[k] = pos_[k][1];
+    pz_[k] = pos_[k][2];
+  }
 }
 
 std::uint32_t Tree::build_node(std::uint32_t first, std::uint32_t count, int level, int bucket) {

@@ -279,6 +279,7 @@ class Tree {
   std::vector<std::uint32_t> order_, rank_;
   std::vector<domain::PHKey> keys_;  // sorted, used during the build
   std::vector<Vec3> pos_;
+  std::vector<double> px_, py_, pz_;  // pos_ as three arrays (index_search_nodes)
   std::vector<double> mass_, hsoft_, h_;
 };
 
@@ -353,13 +354,12 @@ void Tree::for_each_pair_candidate(const Vec3& x, double h, F&& f) const {
 inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
   const double r2 = r * r;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-  // The leaf loop below, eight particles at a time (positions gathered from
-  // the Vec3 array), with the same operations (see filter_gas).
+  // The leaf loop below, eight particles at a time, with the same
+  // operations (see filter_gas).
   const bool periodic = box_ > 0.0;
   const __m512d vbox = _mm512_set1_pd(box_), vhalf = _mm512_set1_pd(half_box_), vmhalf = _mm512_set1_pd(-half_box_);
   const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
   const __m512d vr = _mm512_set1_pd(r), vr2 = _mm512_set1_pd(r2), vpad = _mm512_set1_pd(pad);
-  const __m256i stride3 = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
   const __m256i vngas = _mm256_set1_epi32(static_cast<int>(n_gas_));
   const auto vwrap = [&](__m512d d) {
     if (periodic) {
@@ -383,11 +383,9 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
 #if defined(__AVX512F__) && defined(__AVX512VL__)
         for (std::uint32_t k = first; k < end; k += 8) {
           const __mmask8 live = end - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (end - k)) - 1u);
-          const double* base = pos_[k].data();
-          const __m512d zero = _mm512_setzero_pd();
-          const __m512d x = _mm512_mask_i32gather_pd(zero, live, stride3, base, 8);
-          const __m512d y = _mm512_mask_i32gather_pd(zero, live, stride3, base + 1, 8);
-          const __m512d z = _mm512_mask_i32gather_pd(zero, live, stride3, base + 2, 8);
+          const __m512d x = _mm512_maskz_loadu_pd(live, px_.data() + k);
+          const __m512d y = _mm512_maskz_loadu_pd(live, py_.data() + k);
+          const __m512d z = _mm512_maskz_loadu_pd(live, pz_.data() + k);
           const __m512d h = _mm512_maskz_loadu_pd(live, h_.data() + k);
           const __m256i ord = _mm256_maskz_loadu_epi32(live, order_.data() + k);
           const __m512d a = vwrap(_mm512_sub_pd(x, c0)), b = vwrap(_mm512_sub_pd(y, c1)), d = vwrap(_mm512_sub_pd(z, c2));
