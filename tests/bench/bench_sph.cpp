@@ -151,47 +151,53 @@ int main(int argc, char** argv) {
       grp.gather_pairs(r.centre, r.extent, r.hmax);
       cand_f += static_cast<double>(grp.size());
     }
-    // The parts of the grouped search over all targets (density form: gather
-    // spheres), each pass doing one part more, so that no timer runs inside
-    // the loops (a CPU-time read costs about as much as a group's selection).
-    const auto blocks = tree::run_blocks(tree, runs.runs, false);
-    tree::GasRegion region;
-    tree::GasGroup group(tree);
-    double region_cand = 0, with_region = 0;
-    std::size_t hits = 0;
-    const auto pass = [&](int parts) {
-      const double t1 = bench::cpu_now();
-      for (const auto& b : blocks) {
-        if (b.radius < 0) continue;
-        region.gather(tree, b.centre, b.radius, b.pad, false);
-        if (parts == 0) {
-          region_cand += static_cast<double>(region.candidates().n);
-          with_region += 1;
-        }
-        group.use_region(parts == 3 ? nullptr : &region);
-        if (parts == 0) continue;
-        for (std::size_t r = b.begin; r < b.end; ++r) {
-          const auto& tr = runs.runs[r];
-          if (tr.end - tr.begin == 1) continue;
-          group.gather_spheres(tr.centre, tr.extent, tree::kGroupReach * tr.hmax);
-          if (parts == 1 || parts == 3) continue;
-          for (std::size_t m = tr.begin; m < tr.end; ++m) {
-            const std::size_t i = active[runs.seq[m]];
-            group.for_each_in_sphere(g.pos[i], g.hsml[i], [&](std::size_t, const Vec3&, double) { ++hits; });
+    // The parts of the grouped searches over all targets, each pass doing
+    // one part more, so that no timer runs inside the loops (a CPU-time read
+    // costs about as much as a group's selection).
+    for (const bool pairs : {false, true}) {
+      const auto blocks = tree::run_blocks(tree, runs.runs, pairs);
+      tree::GasRegion region;
+      tree::GasGroup group(tree);
+      double region_cand = 0, with_region = 0;
+      std::size_t hits = 0;
+      const auto count = [&](std::size_t, const Vec3&, double) { ++hits; };
+      const auto pass = [&](int parts) {
+        const double t1 = bench::cpu_now();
+        for (const auto& b : blocks) {
+          if (b.radius < 0) continue;
+          region.gather(tree, b.centre, b.radius, b.pad, pairs);
+          if (parts == 0) {
+            region_cand += static_cast<double>(region.candidates().n);
+            with_region += 1;
+          }
+          group.use_region(parts == 3 ? nullptr : &region);
+          if (parts == 0) continue;
+          for (std::size_t r = b.begin; r < b.end; ++r) {
+            const auto& tr = runs.runs[r];
+            if (tr.end - tr.begin == 1) continue;
+            if (pairs) group.gather_pairs(tr.centre, tr.extent, tr.hmax);
+            else group.gather_spheres(tr.centre, tr.extent, tree::kGroupReach * tr.hmax);
+            if (parts == 1 || parts == 3) continue;
+            for (std::size_t m = tr.begin; m < tr.end; ++m) {
+              const std::size_t i = active[runs.seq[m]];
+              if (pairs) group.for_each_pair_candidate(g.pos[i], g.hsml[i], count);
+              else group.for_each_in_sphere(g.pos[i], g.hsml[i], count);
+            }
           }
         }
-      }
-      return bench::seconds_since(t1);
-    };
-    const double t_region = pass(0), t_select = pass(1) - t_region, t_scan = pass(2) - t_region - t_select;
-    const double t_walk = pass(3) - t_region;
-    const double us = 1e6 / static_cast<double>(n);
-    std::printf("blocks %zu (%.2f groups each; %.0f with a region of %.1f candidates on average)\n", blocks.size(),
-                static_cast<double>(runs.runs.size()) / static_cast<double>(blocks.size()), with_region,
-                region_cand / std::max(1.0, with_region));
-    std::printf("density search parts, CPU us per target: region walks %.3f, group selections %.3f (a tree walk "
-                "per group instead: %.3f), scans %.3f (%.1f hits each)\n",
-                t_region * us, t_select * us, t_walk * us, t_scan * us, static_cast<double>(hits) / n);
+        return bench::seconds_since(t1);
+      };
+      const double t_region = pass(0), t_select = pass(1) - t_region, t_scan = pass(2) - t_region - t_select;
+      const double t_walk = pass(3) - t_region;
+      const double us = 1e6 / static_cast<double>(n);
+      std::printf("%s: blocks %zu (%.2f groups each; %.0f with a region of %.1f candidates on average); CPU us per "
+                  "target: region walks %.3f, group selections %.3f (a tree walk per group instead: %.3f), scans "
+                  "%.3f (%.1f hits each)\n",
+                  pairs ? "force searches  " : "density searches", blocks.size(),
+                  static_cast<double>(runs.runs.size()) / static_cast<double>(blocks.size()), with_region,
+                  region_cand / std::max(1.0, with_region), t_region * us, t_select * us, t_walk * us, t_scan * us,
+                  static_cast<double>(hits) / static_cast<double>(n));
+    }
     const double ng = static_cast<double>(runs.runs.size());
     std::printf("groups %zu (%.2f targets each, %.1f %% of targets alone); candidates per gather: density %.1f, "
                 "force %.1f\n",
