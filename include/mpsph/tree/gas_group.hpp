@@ -1,8 +1,10 @@
 #pragma once
-// Neighbour search for a group of nearby SPH targets: one tree walk collects
-// the gas that any target of the group can reach, and each target's query
+// Neighbour search for a group of nearby SPH targets: the gas that any
+// target of the group can reach is collected once, and each target's query
 // then scans that short, contiguous list instead of walking the tree again.
-// The walk cost is shared by the group; the list scan is a plain loop.
+// Two levels share the walks: a block of nearby groups has one tree walk
+// (a GasRegion), from which each group selects its own list in one
+// vectorised pass; each target's scan is vectorised too.
 //
 // A GasGroup answers every query exactly as the tree does: a query the
 // gathered region covers is served from the list, any other one (a target

@@ -105,8 +105,8 @@ struct TreeInput {
 namespace simd {
 // The lanes of v selected by m, packed to the front and stored as a whole
 // vector at p: p needs room for 8 entries, of which the first popcount(m)
-// are kept. (A compress straight to memory is microcoded on AMD Zen 4, about
-// 20 times slower than this compress in a register and a plain store.)
+// are kept. (AMD's cores run a compress straight to memory as microcode; a
+// compress into a register and a plain store avoid it.)
 inline void store_packed(double* p, __mmask8 m, __m512d v) { _mm512_storeu_pd(p, _mm512_maskz_compress_pd(m, v)); }
 inline void store_packed(std::uint32_t* p, __mmask8 m, __m256i v) {
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_maskz_compress_epi32(m, v));
