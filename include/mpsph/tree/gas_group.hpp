@@ -137,7 +137,7 @@ class GasGroup {
   template <bool kPairs, bool kPeriodic, class F>
   void scan(const Vec3& x, double lim2, F&& f) const {
     const std::size_t n = c_.n;
-    const double box = tree_->box_size(), half = 0.5 * box;
+    const double box = tree_->box_size();
     const double x0 = x[0], x1 = x[1], x2 = x[2];
     const double *px = c_.x.data(), *py = c_.y.data(), *pz = c_.z.data(), *hh = c_.hh.data();
     const std::uint32_t* pj = c_.j.data();
@@ -146,25 +146,17 @@ class GasGroup {
     std::size_t nh = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     // Eight candidates at a time; the hits' offsets, distances and indices
-    // are compress-stored in list order. The same operations as the scalar
-    // loop below (the image as two selects, (a*a + b*b) + c*c), so both
-    // give the same bits.
-    const __m512d vbox = _mm512_set1_pd(box), vhalf = _mm512_set1_pd(half), vmhalf = _mm512_set1_pd(-half);
+    // are packed in list order. The same operations as the scalar loop below
+    // (simd::Image8, simd::norm2), so both give the same bits.
+    const simd::Image8 image(kPeriodic ? box : 0.0);
     const __m512d vx0 = _mm512_set1_pd(x0), vx1 = _mm512_set1_pd(x1), vx2 = _mm512_set1_pd(x2);
     const __m512d vlim2 = _mm512_set1_pd(lim2);
-    const auto vimage = [&](__m512d d) {
-      if constexpr (kPeriodic) {
-        d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, vhalf, _CMP_GT_OQ), d, vbox);
-        d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, vmhalf, _CMP_LT_OQ), d, vbox);
-      }
-      return d;
-    };
     for (std::size_t k = 0; k < n; k += 8) {
-      const __mmask8 live = n - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (n - k)) - 1u);
-      const __m512d a = vimage(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, px + k), vx0));
-      const __m512d b = vimage(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, py + k), vx1));
-      const __m512d c = vimage(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, pz + k), vx2));
-      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(c, c));
+      const __mmask8 live = simd::first_lanes(n - k);
+      const __m512d a = image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, px + k), vx0));
+      const __m512d b = image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, py + k), vx1));
+      const __m512d c = image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, pz + k), vx2));
+      const __m512d d2 = simd::norm2(a, b, c);
       __m512d lim = vlim2;
       if constexpr (kPairs) {  // std::max(lim2, h_j^2)
         const __m512d hj2 = _mm512_maskz_loadu_pd(live, hh + k);
@@ -181,6 +173,7 @@ class GasGroup {
 #else
     // The tree's minimum image (Tree::wrap) as selects. Every candidate is
     // written at slot nh, which is kept when it is a hit: no branch.
+    const double half = 0.5 * box;
     const auto image = [box, half](double d) {
       if constexpr (kPeriodic) {
         d = d > half ? d - box : d;
@@ -253,6 +246,38 @@ struct TargetRuns {
   std::vector<TargetRun> runs;
 };
 
+// Points taken in one at a time while their support radii stay alike and
+// their bounding box (offsets from the first point, minimum image) stays
+// small against the smallest radius: the shape rule of runs and blocks.
+struct Cluster {
+  Vec3 x0, lo{0.0, 0.0, 0.0}, hi{0.0, 0.0, 0.0};
+  double hmax, hmin;
+  Cluster(const Vec3& x, double h) : x0(x), hmax(h), hmin(h) {}
+  // Takes in x with radius h, unless the radii would then differ by more
+  // than `ratio` or the box's half-diagonal exceed `extent` times the
+  // smallest radius (then nothing changes).
+  bool admit(const Tree& tree, const Vec3& x, double h, double ratio, double extent) {
+    Vec3 nlo = lo, nhi = hi;
+    for (int k = 0; k < 3; ++k) {
+      const double d = tree.minimum_image(x[k] - x0[k]);
+      nlo[k] = std::min(nlo[k], d);
+      nhi[k] = std::max(nhi[k], d);
+    }
+    const double hM = std::max(hmax, h), hm = std::min(hmin, h);
+    if (hM > ratio * hm) return false;
+    const double ex = nhi[0] - nlo[0], ey = nhi[1] - nlo[1], ez = nhi[2] - nlo[2];
+    if (0.25 * (ex * ex + ey * ey + ez * ez) > extent * extent * hm * hm) return false;
+    lo = nlo;
+    hi = nhi;
+    hmax = hM;
+    hmin = hm;
+    return true;
+  }
+  Vec3 centre() const {
+    return {x0[0] + 0.5 * (lo[0] + hi[0]), x0[1] + 0.5 * (lo[1] + hi[1]), x0[2] + 0.5 * (lo[2] + hi[2])};
+  }
+};
+
 // Positions k of targets sorted by their place on the tree's curve (targets
 // the tree does not know keep their relative order, after the others).
 inline std::vector<std::uint32_t> curve_sequence(const Tree& tree, std::span<const std::size_t> targets) {
@@ -285,34 +310,18 @@ inline TargetRuns target_runs(const Tree& tree, std::span<const Vec3> pos, std::
       continue;
     }
     // Grow the run while its h stay alike and its box small against its smallest h.
-    const Vec3& xa = pos[ia];
-    Vec3 lo{0.0, 0.0, 0.0}, hi{0.0, 0.0, 0.0};
-    double hmax = h[ia], hmin = h[ia];
+    Cluster cl(pos[ia], h[ia]);
     std::size_t b = a + 1;
     for (; b < seq.size() && b - a < kGroupSize; ++b) {
       const std::size_t ib = target(b);
-      if (!valid(ib)) break;
-      Vec3 nlo = lo, nhi = hi;
-      for (int k = 0; k < 3; ++k) {
-        const double d = tree.minimum_image(pos[ib][k] - xa[k]);
-        nlo[k] = std::min(nlo[k], d);
-        nhi[k] = std::max(nhi[k], d);
-      }
-      const double hM = std::max(hmax, h[ib]), hm = std::min(hmin, h[ib]);
-      if (hM > kGroupHRatio * hm) break;
-      const double ex = nhi[0] - nlo[0], ey = nhi[1] - nlo[1], ez = nhi[2] - nlo[2];
-      if (0.25 * (ex * ex + ey * ey + ez * ez) > kGroupExtent * kGroupExtent * hm * hm) break;
-      lo = nlo;
-      hi = nhi;
-      hmax = hM;
-      hmin = hm;
+      if (!valid(ib) || !cl.admit(tree, pos[ib], h[ib], kGroupHRatio, kGroupExtent)) break;
     }
     if (b - a == 1) {
       runs.push_back({a, a + 1, {}, 0.0, 0.0});
       ++a;
       continue;
     }
-    const Vec3 centre{xa[0] + 0.5 * (lo[0] + hi[0]), xa[1] + 0.5 * (lo[1] + hi[1]), xa[2] + 0.5 * (lo[2] + hi[2])};
+    const Vec3 centre = cl.centre();
     double extent = 0.0;
     for (std::size_t m = a; m < b; ++m) {
       const Vec3& x = pos[target(m)];
@@ -321,7 +330,7 @@ inline TargetRuns target_runs(const Tree& tree, std::span<const Vec3> pos, std::
       const double d2 = tree.minimum_image(x[2] - centre[2]);
       extent = std::max(extent, std::sqrt(d0 * d0 + d1 * d1 + d2 * d2));
     }
-    runs.push_back({a, b, centre, extent, hmax});
+    runs.push_back({a, b, centre, extent, cl.hmax});
     a = b;
   }
   return out;
@@ -349,36 +358,17 @@ inline std::vector<RunBlock> run_blocks(const Tree& tree, const std::vector<Targ
   while (a < runs.size()) {
     std::size_t b = a;
     std::size_t n_grouped = 0;
-    Vec3 x0{}, lo{}, hi{};
-    double hmax = 0.0, hmin = 0.0;
+    Cluster cl({}, 0.0);
     for (; b < runs.size() && b - a < kBlockRuns; ++b) {
       if (!grouped(b)) continue;  // a lone target walks the tree; it does not shape the block
       const TargetRun& run = runs[b];
-      if (n_grouped == 0) {
-        x0 = run.centre;
-        hmax = hmin = run.hmax;
-        ++n_grouped;
-        continue;
-      }
-      Vec3 nlo = lo, nhi = hi;
-      for (int k = 0; k < 3; ++k) {
-        const double d = tree.minimum_image(run.centre[k] - x0[k]);
-        nlo[k] = std::min(nlo[k], d);
-        nhi[k] = std::max(nhi[k], d);
-      }
-      const double hM = std::max(hmax, run.hmax), hm = std::min(hmin, run.hmax);
-      if (hM > kBlockHRatio * hm) break;
-      const double ex = nhi[0] - nlo[0], ey = nhi[1] - nlo[1], ez = nhi[2] - nlo[2];
-      if (0.25 * (ex * ex + ey * ey + ez * ez) > kBlockExtent * kBlockExtent * hm * hm) break;
-      lo = nlo;
-      hi = nhi;
-      hmax = hM;
-      hmin = hm;
+      if (n_grouped == 0) cl = Cluster(run.centre, run.hmax);
+      else if (!cl.admit(tree, run.centre, run.hmax, kBlockHRatio, kBlockExtent)) break;
       ++n_grouped;
     }
     RunBlock blk{a, b, {}, -1.0, 0.0};
     if (n_grouped > 1) {
-      blk.centre = {x0[0] + 0.5 * (lo[0] + hi[0]), x0[1] + 0.5 * (lo[1] + hi[1]), x0[2] + 0.5 * (lo[2] + hi[2])};
+      blk.centre = cl.centre();
       double radius = 0.0, pad = 0.0;
       for (std::size_t r = a; r < b; ++r) {
         if (!grouped(r)) continue;

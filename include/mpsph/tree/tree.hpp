@@ -111,6 +111,41 @@ inline void store_packed(double* p, __mmask8 m, __m512d v) { _mm512_storeu_pd(p,
 inline void store_packed(std::uint32_t* p, __mmask8 m, __m256i v) {
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_maskz_compress_epi32(m, v));
 }
+// Lanes [0, n) of eight, n <= 8.
+inline __mmask8 first_lanes(std::size_t n) { return n >= 8 ? __mmask8(0xff) : __mmask8((1u << n) - 1u); }
+
+// The tree's minimum image (Tree::wrap) of eight differences, as two selects
+// (the second can only fire when the first did not), so that the lanes hold
+// the bits the scalar form gives.
+struct Image8 {
+  __m512d box, half, mhalf;
+  bool periodic;
+  explicit Image8(double box_size)
+      : box(_mm512_set1_pd(box_size)), half(_mm512_set1_pd(0.5 * box_size)), mhalf(_mm512_set1_pd(-0.5 * box_size)),
+        periodic(box_size > 0.0) {}
+  __m512d operator()(__m512d d) const {
+    if (periodic) {
+      d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, half, _CMP_GT_OQ), d, box);
+      d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, mhalf, _CMP_LT_OQ), d, box);
+    }
+    return d;
+  }
+};
+// (a*a + b*b) + c*c, as the scalar loops evaluate it.
+inline __m512d norm2(__m512d a, __m512d b, __m512d c) {
+  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(c, c));
+}
+// The lanes of `live` with d2 below the reach of collect_gas: r^2, or with
+// scatter std::max(r, h + pad)^2, i.e. (r < h + pad ? h + pad : r)^2.
+inline __mmask8 within_reach(__mmask8 live, __m512d d2, __m512d h, double r, double pad, bool scatter) {
+  __m512d lim2 = _mm512_set1_pd(r * r);
+  if (scatter) {
+    const __m512d vr = _mm512_set1_pd(r), hp = _mm512_add_pd(h, _mm512_set1_pd(pad));
+    const __m512d lim = _mm512_mask_mov_pd(vr, _mm512_cmp_pd_mask(vr, hp, _CMP_LT_OQ), hp);
+    lim2 = _mm512_mul_pd(lim, lim);
+  }
+  return _mm512_mask_cmp_pd_mask(live, d2, lim2, _CMP_LT_OQ);
+}
 }  // namespace simd
 #endif
 
@@ -285,24 +320,10 @@ class Tree {
 
 template <class NodeR2, class Visit>
 void Tree::walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const {
-  const std::uint32_t nn = static_cast<std::uint32_t>(search_.size());
-  std::uint32_t n = 0;
-  while (n < nn) {
-    const SearchNode& nd = search_[n];
-    const std::uint32_t next = nd.next & ~SearchNode::kLeaf;
-    if (gas_box_dist2(nd, x) >= node_r2(nd)) {
-      n = next;
-      continue;
-    }
-    if (!(nd.next & SearchNode::kLeaf)) {
-      ++n;
-      continue;
-    }
-    const std::uint32_t end = nd.first + search_count_[n];
-    for (std::uint32_t k = nd.first; k < end; ++k)
+  walk_gas_leaves_ranges(x, node_r2, [&](std::uint32_t first, std::uint32_t end) {
+    for (std::uint32_t k = first; k < end; ++k)
       if (order_[k] < n_gas_) visit(k);
-    n = next;
-  }
+  });
 }
 
 template <class NodeR2, class VisitRange>
@@ -352,22 +373,12 @@ void Tree::for_each_pair_candidate(const Vec3& x, double h, F&& f) const {
 }
 
 inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
-  const double r2 = r * r;
+  [[maybe_unused]] const double r2 = r * r;  // (the scalar loop)
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-  // The leaf loop below, eight particles at a time, with the same
-  // operations (see filter_gas).
-  const bool periodic = box_ > 0.0;
-  const __m512d vbox = _mm512_set1_pd(box_), vhalf = _mm512_set1_pd(half_box_), vmhalf = _mm512_set1_pd(-half_box_);
+  // The leaf loop below, eight particles at a time, with the same operations.
+  const simd::Image8 image(box_);
   const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
-  const __m512d vr = _mm512_set1_pd(r), vr2 = _mm512_set1_pd(r2), vpad = _mm512_set1_pd(pad);
   const __m256i vngas = _mm256_set1_epi32(static_cast<int>(n_gas_));
-  const auto vwrap = [&](__m512d d) {
-    if (periodic) {
-      d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, vhalf, _CMP_GT_OQ), d, vbox);
-      d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, vmhalf, _CMP_LT_OQ), d, vbox);
-    }
-    return d;
-  };
 #endif
   walk_gas_leaves_ranges(
       c,
@@ -382,22 +393,16 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
         std::size_t n = out.n;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
         for (std::uint32_t k = first; k < end; k += 8) {
-          const __mmask8 live = end - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (end - k)) - 1u);
+          const __mmask8 live = simd::first_lanes(end - k);
           const __m512d x = _mm512_maskz_loadu_pd(live, px_.data() + k);
           const __m512d y = _mm512_maskz_loadu_pd(live, py_.data() + k);
           const __m512d z = _mm512_maskz_loadu_pd(live, pz_.data() + k);
           const __m512d h = _mm512_maskz_loadu_pd(live, h_.data() + k);
           const __m256i ord = _mm256_maskz_loadu_epi32(live, order_.data() + k);
-          const __m512d a = vwrap(_mm512_sub_pd(x, c0)), b = vwrap(_mm512_sub_pd(y, c1)), d = vwrap(_mm512_sub_pd(z, c2));
-          const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(d, d));
-          __m512d lim2 = vr2;
-          if (scatter) {
-            const __m512d hp = _mm512_add_pd(h, vpad);
-            const __m512d lim = _mm512_mask_mov_pd(vr, _mm512_cmp_pd_mask(vr, hp, _CMP_LT_OQ), hp);
-            lim2 = _mm512_mul_pd(lim, lim);
-          }
+          const __m512d d2 = simd::norm2(image(_mm512_sub_pd(x, c0)), image(_mm512_sub_pd(y, c1)),
+                                         image(_mm512_sub_pd(z, c2)));
           const __mmask8 gas = _mm256_mask_cmplt_epu32_mask(live, ord, vngas);
-          const __mmask8 keep = _mm512_mask_cmp_pd_mask(gas, d2, lim2, _CMP_LT_OQ);
+          const __mmask8 keep = simd::within_reach(gas, d2, h, r, pad, scatter);
           simd::store_packed(ox + n, keep, x);
           simd::store_packed(oy + n, keep, y);
           simd::store_packed(oz + n, keep, z);
@@ -437,36 +442,19 @@ inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r,
   const std::uint32_t* pj = from.j.data();
   double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
   std::uint32_t* oj = out.j.data();
-  const double r2 = r * r;
+  [[maybe_unused]] const double r2 = r * r;  // (the scalar loop)
   std::size_t m = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-  // Eight at a time with collect_gas's operations: wrap as two selects (the
-  // second can only fire when the first did not), std::max(r, h + pad) as
-  // (r < h + pad) ? h + pad : r, (a*a + b*b) + d*d.
-  const bool periodic = box_ > 0.0;
-  const __m512d vbox = _mm512_set1_pd(box_), vhalf = _mm512_set1_pd(half_box_), vmhalf = _mm512_set1_pd(-half_box_);
+  // Eight at a time with collect_gas's operations.
+  const simd::Image8 image(box_);
   const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
-  const __m512d vr = _mm512_set1_pd(r), vr2 = _mm512_set1_pd(r2), vpad = _mm512_set1_pd(pad);
-  const auto vwrap = [&](__m512d d) {
-    if (periodic) {
-      d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, vhalf, _CMP_GT_OQ), d, vbox);
-      d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, vmhalf, _CMP_LT_OQ), d, vbox);
-    }
-    return d;
-  };
   for (std::size_t k = 0; k < n; k += 8) {
-    const __mmask8 live = n - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (n - k)) - 1u);
+    const __mmask8 live = simd::first_lanes(n - k);
     const __m512d x = _mm512_maskz_loadu_pd(live, px + k), y = _mm512_maskz_loadu_pd(live, py + k),
                   z = _mm512_maskz_loadu_pd(live, pz + k), h = _mm512_maskz_loadu_pd(live, ph + k);
-    const __m512d a = vwrap(_mm512_sub_pd(x, c0)), b = vwrap(_mm512_sub_pd(y, c1)), d = vwrap(_mm512_sub_pd(z, c2));
-    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(d, d));
-    __m512d lim2 = vr2;
-    if (scatter) {
-      const __m512d hp = _mm512_add_pd(h, vpad);
-      const __m512d lim = _mm512_mask_mov_pd(vr, _mm512_cmp_pd_mask(vr, hp, _CMP_LT_OQ), hp);
-      lim2 = _mm512_mul_pd(lim, lim);
-    }
-    const __mmask8 keep = _mm512_mask_cmp_pd_mask(live, d2, lim2, _CMP_LT_OQ);
+    const __m512d d2 =
+        simd::norm2(image(_mm512_sub_pd(x, c0)), image(_mm512_sub_pd(y, c1)), image(_mm512_sub_pd(z, c2)));
+    const __mmask8 keep = simd::within_reach(live, d2, h, r, pad, scatter);
     simd::store_packed(ox + m, keep, x);
     simd::store_packed(oy + m, keep, y);
     simd::store_packed(oz + m, keep, z);
