@@ -41,7 +41,6 @@ class GasRegion {
     pad_ = pad;
     scatter_ = scatter;
   }
-  void clear() { radius_ = -1.0; }
   // Whether the list holds every particle of collect_gas(c, r, pad, scatter)
   // (Tree::filter_gas), with room for the rounding of the distance.
   bool covers(const Tree& tree, const Vec3& c, double r, double pad, bool scatter) const {
