@@ -32,6 +32,9 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 #include "mpsph/core/particles.hpp"
 #include "mpsph/domain/peano.hpp"
@@ -93,6 +96,72 @@ struct TreeInput {
   std::span<const double> h;       // SPH support radius of the gas, size n_gas (or empty: 0)
 };
 
+// Gas particles collected by Tree::collect_gas, as a structure of arrays
+// (so that scans over them vectorise): tree positions, h^2, store index.
+// The arrays are kept at their capacity and only the first n entries hold
+// candidates, so that a gather writes each leaf without branches or
+// per-element checks, and a reused buffer allocates nothing.
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+namespace simd {
+// The lanes of v selected by m, packed to the front and stored as a whole
+// vector at p: p needs room for 8 entries, of which the first popcount(m)
+// are kept. (AMD's cores run a compress straight to memory as microcode; a
+// compress into a register and a plain store avoid it.)
+inline void store_packed(double* p, __mmask8 m, __m512d v) { _mm512_storeu_pd(p, _mm512_maskz_compress_pd(m, v)); }
+inline void store_packed(std::uint32_t* p, __mmask8 m, __m256i v) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_maskz_compress_epi32(m, v));
+}
+// Lanes [0, n) of eight, n <= 8.
+inline __mmask8 first_lanes(std::size_t n) { return n >= 8 ? __mmask8(0xff) : __mmask8((1u << n) - 1u); }
+
+// The tree's minimum image (Tree::wrap) of eight differences, as two selects
+// (the second can only fire when the first did not), so that the lanes hold
+// the bits the scalar form gives.
+struct Image8 {
+  __m512d box, half, mhalf;
+  bool periodic;
+  explicit Image8(double box_size)
+      : box(_mm512_set1_pd(box_size)), half(_mm512_set1_pd(0.5 * box_size)), mhalf(_mm512_set1_pd(-0.5 * box_size)),
+        periodic(box_size > 0.0) {}
+  __m512d operator()(__m512d d) const {
+    if (periodic) {
+      d = _mm512_mask_sub_pd(d, _mm512_cmp_pd_mask(d, half, _CMP_GT_OQ), d, box);
+      d = _mm512_mask_add_pd(d, _mm512_cmp_pd_mask(d, mhalf, _CMP_LT_OQ), d, box);
+    }
+    return d;
+  }
+};
+// (a*a + b*b) + c*c, as the scalar loops evaluate it.
+inline __m512d norm2(__m512d a, __m512d b, __m512d c) {
+  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b)), _mm512_mul_pd(c, c));
+}
+// The lanes of `live` with d2 below the reach of collect_gas: r^2, or with
+// scatter std::max(r, h + pad)^2, i.e. (r < h + pad ? h + pad : r)^2.
+inline __mmask8 within_reach(__mmask8 live, __m512d d2, __m512d h, double r, double pad, bool scatter) {
+  __m512d lim2 = _mm512_set1_pd(r * r);
+  if (scatter) {
+    const __m512d vr = _mm512_set1_pd(r), hp = _mm512_add_pd(h, _mm512_set1_pd(pad));
+    const __m512d lim = _mm512_mask_mov_pd(vr, _mm512_cmp_pd_mask(vr, hp, _CMP_LT_OQ), hp);
+    lim2 = _mm512_mul_pd(lim, lim);
+  }
+  return _mm512_mask_cmp_pd_mask(live, d2, lim2, _CMP_LT_OQ);
+}
+}  // namespace simd
+#endif
+
+struct GasCandidates {
+  std::vector<double> x, y, z, h, hh;
+  std::vector<std::uint32_t> j;
+  std::size_t n = 0;
+  // Room for `more` entries past n.
+  void reserve_more(std::size_t more) {
+    if (n + more <= j.size()) return;
+    const std::size_t cap = std::max<std::size_t>(2 * (n + more), 256);
+    for (auto* v : {&x, &y, &z, &h, &hh}) v->resize(cap);
+    j.resize(cap);
+  }
+};
+
 struct TreeOptions {
   int bucket = 16;          // max particles per leaf (except finest-level cells) (16: see docs/performance.md)
   double box_size = 0.0;    // > 0: periodic cube, neighbour searches use the minimum image
@@ -133,13 +202,19 @@ class Tree {
   template <class F>
   void for_each_pair_candidate(const Vec3& x, double h, F&& f) const;
 
-  // sink(x_j, h_j, j), in walk order, for every gas particle j with
+  // Appends to `out`, in walk order, every gas particle j with
   // |x_j - c| < r, or, with `scatter`, with |x_j - c| < max(r, h_j + pad):
   // the candidates of every gather query (x, h) with |x - c| + h <= r, and
   // with `scatter` of every pair query with also |x - c| <= pad (GasGroup).
   // x_j and h_j are the tree's copies, which its own queries use.
-  template <class Sink>
-  void collect_gas(const Vec3& c, double r, double pad, bool scatter, Sink&& sink) const;
+  void collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const;
+  // The same selection made from `from` instead of the tree: the candidates
+  // of `from` that collect_gas(c, r, pad, scatter) would give, in their
+  // order. Equal to collect_gas when `from` holds all of those (a list
+  // collected by collect_gas around a centre C with radius R and pad P such
+  // that |c - C| + r <= R and, with scatter, |c - C| + pad <= P).
+  void filter_gas(const GasCandidates& from, const Vec3& c, double r, double pad, bool scatter,
+                  GasCandidates& out) const;
 
   // Minimum-image coordinate difference (the difference itself when not periodic).
   double minimum_image(double d) const { return wrap(d); }
@@ -206,6 +281,9 @@ class Tree {
   // box is nearer to x than sqrt(node_r2(node)); the callers apply the exact test.
   template <class NodeR2, class Visit>
   void walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const;
+  // visit(first, end) for the curve range of each such leaf (gas and other particles).
+  template <class NodeR2, class VisitRange>
+  void walk_gas_leaves_ranges(const Vec3& x, NodeR2&& node_r2, VisitRange&& visit) const;
 
   // What a checkpoint holds (the build's scratch, keys_ and ext_*, is not needed).
   template <class Self, class F>
@@ -236,11 +314,20 @@ class Tree {
   std::vector<std::uint32_t> order_, rank_;
   std::vector<domain::PHKey> keys_;  // sorted, used during the build
   std::vector<Vec3> pos_;
+  std::vector<double> px_, py_, pz_;  // pos_ as three arrays (index_search_nodes)
   std::vector<double> mass_, hsoft_, h_;
 };
 
 template <class NodeR2, class Visit>
 void Tree::walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const {
+  walk_gas_leaves_ranges(x, node_r2, [&](std::uint32_t first, std::uint32_t end) {
+    for (std::uint32_t k = first; k < end; ++k)
+      if (order_[k] < n_gas_) visit(k);
+  });
+}
+
+template <class NodeR2, class VisitRange>
+void Tree::walk_gas_leaves_ranges(const Vec3& x, NodeR2&& node_r2, VisitRange&& visit) const {
   const std::uint32_t nn = static_cast<std::uint32_t>(search_.size());
   std::uint32_t n = 0;
   while (n < nn) {
@@ -254,9 +341,7 @@ void Tree::walk_gas_leaves(const Vec3& x, NodeR2&& node_r2, Visit&& visit) const
       ++n;
       continue;
     }
-    const std::uint32_t end = nd.first + search_count_[n];
-    for (std::uint32_t k = nd.first; k < end; ++k)
-      if (order_[k] < n_gas_) visit(k);
+    visit(nd.first, nd.first + search_count_[n]);
     n = next;
   }
 }
@@ -287,20 +372,111 @@ void Tree::for_each_pair_candidate(const Vec3& x, double h, F&& f) const {
       });
 }
 
-template <class Sink>
-void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, Sink&& sink) const {
-  const auto reach = [&](double h) { return scatter ? std::max(r, h + pad) : r; };
-  walk_gas_leaves(
+inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
+  [[maybe_unused]] const double r2 = r * r;  // (the scalar loop)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  // The leaf loop below, eight particles at a time, with the same operations.
+  const simd::Image8 image(box_);
+  const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
+  const __m256i vngas = _mm256_set1_epi32(static_cast<int>(n_gas_));
+#endif
+  walk_gas_leaves_ranges(
       c,
       [&](const SearchNode& nd) {
-        const double m = reach(nd.hmax);
+        const double m = scatter ? std::max(r, nd.hmax + pad) : r;
         return m * m;
       },
-      [&](std::uint32_t k) {
-        const Vec3 dx{wrap(pos_[k][0] - c[0]), wrap(pos_[k][1] - c[1]), wrap(pos_[k][2] - c[2])};
-        const double lim = reach(h_[k]);
-        if (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < lim * lim) sink(pos_[k], h_[k], order_[k]);
+      [&](std::uint32_t first, std::uint32_t end) {
+        out.reserve_more(end - first + 8);  // (+8: the packed stores write whole vectors)
+        double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
+        std::uint32_t* oj = out.j.data();
+        std::size_t n = out.n;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+        for (std::uint32_t k = first; k < end; k += 8) {
+          const __mmask8 live = simd::first_lanes(end - k);
+          const __m512d x = _mm512_maskz_loadu_pd(live, px_.data() + k);
+          const __m512d y = _mm512_maskz_loadu_pd(live, py_.data() + k);
+          const __m512d z = _mm512_maskz_loadu_pd(live, pz_.data() + k);
+          const __m512d h = _mm512_maskz_loadu_pd(live, h_.data() + k);
+          const __m256i ord = _mm256_maskz_loadu_epi32(live, order_.data() + k);
+          const __m512d d2 = simd::norm2(image(_mm512_sub_pd(x, c0)), image(_mm512_sub_pd(y, c1)),
+                                         image(_mm512_sub_pd(z, c2)));
+          const __mmask8 gas = _mm256_mask_cmplt_epu32_mask(live, ord, vngas);
+          const __mmask8 keep = simd::within_reach(gas, d2, h, r, pad, scatter);
+          simd::store_packed(ox + n, keep, x);
+          simd::store_packed(oy + n, keep, y);
+          simd::store_packed(oz + n, keep, z);
+          simd::store_packed(oh + n, keep, h);
+          simd::store_packed(ohh + n, keep, _mm512_mul_pd(h, h));
+          simd::store_packed(oj + n, keep, ord);
+          n += static_cast<std::size_t>(__builtin_popcount(keep));
+        }
+#else
+        // Every particle is written at slot n; the slot is kept (n advances)
+        // when it passes the test, so the loop has no data-dependent branch.
+        for (std::uint32_t k = first; k < end; ++k) {
+          const double a = wrap(pos_[k][0] - c[0]), b = wrap(pos_[k][1] - c[1]), d = wrap(pos_[k][2] - c[2]);
+          const double h = h_[k];
+          const double lim = scatter ? std::max(r, h + pad) : r;
+          ox[n] = pos_[k][0];
+          oy[n] = pos_[k][1];
+          oz[n] = pos_[k][2];
+          oh[n] = h;
+          ohh[n] = h * h;
+          oj[n] = order_[k];
+          const bool keep = (a * a + b * b + d * d < (scatter ? lim * lim : r2)) & (order_[k] < n_gas_);
+          n += keep;
+        }
+#endif
+        out.n = n;
       });
+}
+
+inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r, double pad, bool scatter,
+                             GasCandidates& out) const {
+  out.n = 0;
+  out.reserve_more(from.n + 8);  // (+8: the packed stores write whole vectors)
+  const std::size_t n = from.n;
+  const double *px = from.x.data(), *py = from.y.data(), *pz = from.z.data(), *ph = from.h.data(),
+               *phh = from.hh.data();
+  const std::uint32_t* pj = from.j.data();
+  double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
+  std::uint32_t* oj = out.j.data();
+  [[maybe_unused]] const double r2 = r * r;  // (the scalar loop)
+  std::size_t m = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  // Eight at a time with collect_gas's operations.
+  const simd::Image8 image(box_);
+  const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
+  for (std::size_t k = 0; k < n; k += 8) {
+    const __mmask8 live = simd::first_lanes(n - k);
+    const __m512d x = _mm512_maskz_loadu_pd(live, px + k), y = _mm512_maskz_loadu_pd(live, py + k),
+                  z = _mm512_maskz_loadu_pd(live, pz + k), h = _mm512_maskz_loadu_pd(live, ph + k);
+    const __m512d d2 =
+        simd::norm2(image(_mm512_sub_pd(x, c0)), image(_mm512_sub_pd(y, c1)), image(_mm512_sub_pd(z, c2)));
+    const __mmask8 keep = simd::within_reach(live, d2, h, r, pad, scatter);
+    simd::store_packed(ox + m, keep, x);
+    simd::store_packed(oy + m, keep, y);
+    simd::store_packed(oz + m, keep, z);
+    simd::store_packed(oh + m, keep, h);
+    simd::store_packed(ohh + m, keep, _mm512_maskz_loadu_pd(live, phh + k));
+    simd::store_packed(oj + m, keep, _mm256_maskz_loadu_epi32(live, pj + k));
+    m += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+#else
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = wrap(px[k] - c[0]), b = wrap(py[k] - c[1]), d = wrap(pz[k] - c[2]);
+    const double lim = scatter ? std::max(r, ph[k] + pad) : r;
+    ox[m] = px[k];
+    oy[m] = py[k];
+    oz[m] = pz[k];
+    oh[m] = ph[k];
+    ohh[m] = phh[k];
+    oj[m] = pj[k];
+    m += a * a + b * b + d * d < (scatter ? lim * lim : r2);
+  }
+#endif
+  out.n = m;
 }
 
 }  // namespace mpsph::tree
