@@ -27,6 +27,14 @@
 
 namespace mpsph::tree {
 
+// |a - b| with the tree's minimum image.
+inline double image_distance(const Tree& tree, const Vec3& a, const Vec3& b) {
+  const double d0 = tree.minimum_image(a[0] - b[0]);
+  const double d1 = tree.minimum_image(a[1] - b[1]);
+  const double d2 = tree.minimum_image(a[2] - b[2]);
+  return std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+}
+
 // The gas around a block of nearby groups, collected by one tree walk: each
 // group of the block then selects its own candidates from this list
 // (Tree::filter_gas), a vectorised pass, instead of walking the tree again.
@@ -45,10 +53,7 @@ class GasRegion {
   // (Tree::filter_gas), with room for the rounding of the distance.
   bool covers(const Tree& tree, const Vec3& c, double r, double pad, bool scatter) const {
     if (radius_ < 0.0 || (scatter && !scatter_)) return false;
-    const double d0 = tree.minimum_image(c[0] - centre_[0]);
-    const double d1 = tree.minimum_image(c[1] - centre_[1]);
-    const double d2 = tree.minimum_image(c[2] - centre_[2]);
-    const double d = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2) * (1.0 + 1e-12);
+    const double d = image_distance(tree, c, centre_) * (1.0 + 1e-12);
     if (d + r > radius_ * (1.0 - 1e-12)) return false;
     return !scatter || d + pad <= pad_ * (1.0 - 1e-12);
   }
@@ -138,7 +143,7 @@ class GasGroup {
     const std::size_t n = c_.n;
     const double box = tree_->box_size();
     const double x0 = x[0], x1 = x[1], x2 = x[2];
-    const double *px = c_.x.data(), *py = c_.y.data(), *pz = c_.z.data(), *hh = c_.hh.data();
+    const double *px = c_.x.data(), *py = c_.y.data(), *pz = c_.z.data(), *ph = c_.h.data();
     const std::uint32_t* pj = c_.j.data();
     double *ox = dx_.data(), *oy = dy_.data(), *oz = dz_.data(), *od = d2_.data();
     std::uint32_t* oj = hit_.data();
@@ -158,7 +163,7 @@ class GasGroup {
       const __m512d d2 = simd::norm2(a, b, c);
       __m512d lim = vlim2;
       if constexpr (kPairs) {  // std::max(lim2, h_j^2)
-        const __m512d hj2 = _mm512_maskz_loadu_pd(live, hh + k);
+        const __m512d hj = _mm512_maskz_loadu_pd(live, ph + k), hj2 = _mm512_mul_pd(hj, hj);
         lim = _mm512_mask_mov_pd(vlim2, _mm512_cmp_pd_mask(vlim2, hj2, _CMP_LT_OQ), hj2);
       }
       const __mmask8 m = _mm512_mask_cmp_pd_mask(live, d2, lim, _CMP_LT_OQ);
@@ -189,7 +194,7 @@ class GasGroup {
       oz[nh] = c;
       od[nh] = d2;
       oj[nh] = pj[k];
-      nh += kPairs ? d2 < std::max(lim2, hh[k]) : d2 < lim2;
+      nh += kPairs ? d2 < std::max(lim2, ph[k] * ph[k]) : d2 < lim2;
     }
 #endif
     for (std::size_t m = 0; m < nh; ++m) f(static_cast<std::size_t>(oj[m]), Vec3{ox[m], oy[m], oz[m]}, od[m]);
@@ -200,10 +205,7 @@ class GasGroup {
   // within h_j + pad of the centre.
   bool covers(const Vec3& x, double h, bool pairs) const {
     if (radius_ < 0.0 || (pairs && !scatter_)) return false;
-    const double d0 = tree_->minimum_image(x[0] - centre_[0]);
-    const double d1 = tree_->minimum_image(x[1] - centre_[1]);
-    const double d2 = tree_->minimum_image(x[2] - centre_[2]);
-    const double d = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    const double d = image_distance(*tree_, x, centre_);
     if (pairs && d > pad_) return false;
     return d + h <= radius_;
   }
@@ -322,13 +324,7 @@ inline TargetRuns target_runs(const Tree& tree, std::span<const Vec3> pos, std::
     }
     const Vec3 centre = cl.centre();
     double extent = 0.0;
-    for (std::size_t m = a; m < b; ++m) {
-      const Vec3& x = pos[target(m)];
-      const double d0 = tree.minimum_image(x[0] - centre[0]);
-      const double d1 = tree.minimum_image(x[1] - centre[1]);
-      const double d2 = tree.minimum_image(x[2] - centre[2]);
-      extent = std::max(extent, std::sqrt(d0 * d0 + d1 * d1 + d2 * d2));
-    }
+    for (std::size_t m = a; m < b; ++m) extent = std::max(extent, image_distance(tree, pos[target(m)], centre));
     runs.push_back({a, b, centre, extent, cl.hmax});
     a = b;
   }
@@ -372,10 +368,7 @@ inline std::vector<RunBlock> run_blocks(const Tree& tree, const std::vector<Targ
       for (std::size_t r = a; r < b; ++r) {
         if (!grouped(r)) continue;
         const TargetRun& run = runs[r];
-        const double d0 = tree.minimum_image(run.centre[0] - blk.centre[0]);
-        const double d1 = tree.minimum_image(run.centre[1] - blk.centre[1]);
-        const double d2 = tree.minimum_image(run.centre[2] - blk.centre[2]);
-        const double d = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+        const double d = image_distance(tree, run.centre, blk.centre);
         radius = std::max(radius, d + run.extent + (pairs ? 1.0 : kGroupReach) * run.hmax);
         pad = std::max(pad, d + run.extent);
       }

@@ -217,7 +217,6 @@ void check_region_selections_equal_tree_gathers(double box) {
           ASSERT_EQ(from_region.y[m], from_tree.y[m]);
           ASSERT_EQ(from_region.z[m], from_tree.z[m]);
           ASSERT_EQ(from_region.h[m], from_tree.h[m]);
-          ASSERT_EQ(from_region.hh[m], from_tree.hh[m]);
         }
       }
     }
