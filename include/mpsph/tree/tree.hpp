@@ -284,12 +284,6 @@ class Tree {
   // visit(first, end) for the curve range of each such leaf (gas and other particles).
   template <class NodeR2, class VisitRange>
   void walk_gas_leaves_ranges(const Vec3& x, NodeR2&& node_r2, VisitRange&& visit) const;
-  // Appends to `out` the entries k < count of (x, y, z, h, j) with j < j_end
-  // (the gas) that pass collect_gas's test around c: the one selection
-  // collect_gas (each leaf) and filter_gas (a region's list) share.
-  void select_within_reach(const double* x, const double* y, const double* z, const double* h,
-                           const std::uint32_t* j, std::size_t count, std::uint32_t j_end, const Vec3& c, double r,
-                           double pad, bool scatter, GasCandidates& out) const;
 
   // What a checkpoint holds (the build's scratch, keys_ and ext_*, is not needed).
   template <class Self, class F>
@@ -378,53 +372,14 @@ void Tree::for_each_pair_candidate(const Vec3& x, double h, F&& f) const {
       });
 }
 
-inline void Tree::select_within_reach(const double* x, const double* y, const double* z, const double* h,
-                                      const std::uint32_t* j, std::size_t count, std::uint32_t j_end,
-                                      const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
-  out.reserve_more(count + 8);  // (+8: the packed stores write whole vectors)
-  double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data();
-  std::uint32_t* oj = out.j.data();
-  std::size_t n = out.n;
+inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
+  [[maybe_unused]] const double r2 = r * r;  // (the scalar loop)
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-  // Eight at a time with the scalar loop's operations.
+  // The leaf loop below, eight particles at a time, with the same operations.
   const simd::Image8 image(box_);
   const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
-  const __m256i vend = _mm256_set1_epi32(static_cast<int>(j_end));
-  for (std::size_t k = 0; k < count; k += 8) {
-    const __mmask8 live = simd::first_lanes(count - k);
-    const __m512d vx = _mm512_maskz_loadu_pd(live, x + k), vy = _mm512_maskz_loadu_pd(live, y + k),
-                  vz = _mm512_maskz_loadu_pd(live, z + k), vh = _mm512_maskz_loadu_pd(live, h + k);
-    const __m256i vj = _mm256_maskz_loadu_epi32(live, j + k);
-    const __m512d d2 =
-        simd::norm2(image(_mm512_sub_pd(vx, c0)), image(_mm512_sub_pd(vy, c1)), image(_mm512_sub_pd(vz, c2)));
-    const __mmask8 gas = _mm256_mask_cmplt_epu32_mask(live, vj, vend);
-    const __mmask8 keep = simd::within_reach(gas, d2, vh, r, pad, scatter);
-    simd::store_packed(ox + n, keep, vx);
-    simd::store_packed(oy + n, keep, vy);
-    simd::store_packed(oz + n, keep, vz);
-    simd::store_packed(oh + n, keep, vh);
-    simd::store_packed(oj + n, keep, vj);
-    n += static_cast<std::size_t>(__builtin_popcount(keep));
-  }
-#else
-  // Every entry is written at slot n; the slot is kept (n advances) when it
-  // passes the test, so the loop has no data-dependent branch.
-  const double r2 = r * r;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double a = wrap(x[k] - c[0]), b = wrap(y[k] - c[1]), d = wrap(z[k] - c[2]);
-    const double lim = scatter ? std::max(r, h[k] + pad) : r;
-    ox[n] = x[k];
-    oy[n] = y[k];
-    oz[n] = z[k];
-    oh[n] = h[k];
-    oj[n] = j[k];
-    n += (a * a + b * b + d * d < (scatter ? lim * lim : r2)) & (j[k] < j_end);
-  }
+  const __m256i vngas = _mm256_set1_epi32(static_cast<int>(n_gas_));
 #endif
-  out.n = n;
-}
-
-inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter, GasCandidates& out) const {
   walk_gas_leaves_ranges(
       c,
       [&](const SearchNode& nd) {
@@ -432,18 +387,91 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
         return m * m;
       },
       [&](std::uint32_t first, std::uint32_t end) {
-        select_within_reach(px_.data() + first, py_.data() + first, pz_.data() + first, h_.data() + first,
-                            order_.data() + first, end - first, static_cast<std::uint32_t>(n_gas_), c, r, pad,
-                            scatter, out);
+        out.reserve_more(end - first + 8);  // (+8: the packed stores write whole vectors)
+        double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data();
+        std::uint32_t* oj = out.j.data();
+        std::size_t n = out.n;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+        for (std::uint32_t k = first; k < end; k += 8) {
+          const __mmask8 live = simd::first_lanes(end - k);
+          const __m512d x = _mm512_maskz_loadu_pd(live, px_.data() + k);
+          const __m512d y = _mm512_maskz_loadu_pd(live, py_.data() + k);
+          const __m512d z = _mm512_maskz_loadu_pd(live, pz_.data() + k);
+          const __m512d h = _mm512_maskz_loadu_pd(live, h_.data() + k);
+          const __m256i ord = _mm256_maskz_loadu_epi32(live, order_.data() + k);
+          const __m512d d2 = simd::norm2(image(_mm512_sub_pd(x, c0)), image(_mm512_sub_pd(y, c1)),
+                                         image(_mm512_sub_pd(z, c2)));
+          const __mmask8 gas = _mm256_mask_cmplt_epu32_mask(live, ord, vngas);
+          const __mmask8 keep = simd::within_reach(gas, d2, h, r, pad, scatter);
+          simd::store_packed(ox + n, keep, x);
+          simd::store_packed(oy + n, keep, y);
+          simd::store_packed(oz + n, keep, z);
+          simd::store_packed(oh + n, keep, h);
+          simd::store_packed(oj + n, keep, ord);
+          n += static_cast<std::size_t>(__builtin_popcount(keep));
+        }
+#else
+        // Every particle is written at slot n; the slot is kept (n advances)
+        // when it passes the test, so the loop has no data-dependent branch.
+        for (std::uint32_t k = first; k < end; ++k) {
+          const double a = wrap(px_[k] - c[0]), b = wrap(py_[k] - c[1]), d = wrap(pz_[k] - c[2]);
+          const double h = h_[k];
+          const double lim = scatter ? std::max(r, h + pad) : r;
+          ox[n] = px_[k];
+          oy[n] = py_[k];
+          oz[n] = pz_[k];
+          oh[n] = h;
+          oj[n] = order_[k];
+          const bool keep = (a * a + b * b + d * d < (scatter ? lim * lim : r2)) & (order_[k] < n_gas_);
+          n += keep;
+        }
+#endif
+        out.n = n;
       });
 }
 
 inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r, double pad, bool scatter,
                              GasCandidates& out) const {
   out.n = 0;
-  // Every entry of `from` is gas (store index < n_gas).
-  select_within_reach(from.x.data(), from.y.data(), from.z.data(), from.h.data(), from.j.data(), from.n,
-                      static_cast<std::uint32_t>(n_gas_), c, r, pad, scatter, out);
+  out.reserve_more(from.n + 8);  // (+8: the packed stores write whole vectors)
+  const std::size_t n = from.n;
+  const double *px = from.x.data(), *py = from.y.data(), *pz = from.z.data(), *ph = from.h.data();
+  const std::uint32_t* pj = from.j.data();
+  double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data();
+  std::uint32_t* oj = out.j.data();
+  [[maybe_unused]] const double r2 = r * r;  // (the scalar loop)
+  std::size_t m = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  // Eight at a time with collect_gas's operations.
+  const simd::Image8 image(box_);
+  const __m512d c0 = _mm512_set1_pd(c[0]), c1 = _mm512_set1_pd(c[1]), c2 = _mm512_set1_pd(c[2]);
+  for (std::size_t k = 0; k < n; k += 8) {
+    const __mmask8 live = simd::first_lanes(n - k);
+    const __m512d x = _mm512_maskz_loadu_pd(live, px + k), y = _mm512_maskz_loadu_pd(live, py + k),
+                  z = _mm512_maskz_loadu_pd(live, pz + k), h = _mm512_maskz_loadu_pd(live, ph + k);
+    const __m512d d2 =
+        simd::norm2(image(_mm512_sub_pd(x, c0)), image(_mm512_sub_pd(y, c1)), image(_mm512_sub_pd(z, c2)));
+    const __mmask8 keep = simd::within_reach(live, d2, h, r, pad, scatter);
+    simd::store_packed(ox + m, keep, x);
+    simd::store_packed(oy + m, keep, y);
+    simd::store_packed(oz + m, keep, z);
+    simd::store_packed(oh + m, keep, h);
+    simd::store_packed(oj + m, keep, _mm256_maskz_loadu_epi32(live, pj + k));
+    m += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+#else
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = wrap(px[k] - c[0]), b = wrap(py[k] - c[1]), d = wrap(pz[k] - c[2]);
+    const double lim = scatter ? std::max(r, ph[k] + pad) : r;
+    ox[m] = px[k];
+    oy[m] = py[k];
+    oz[m] = pz[k];
+    oh[m] = ph[k];
+    oj[m] = pj[k];
+    m += a * a + b * b + d * d < (scatter ? lim * lim : r2);
+  }
+#endif
+  out.n = m;
 }
 
 }  // namespace mpsph::tree
