@@ -96,11 +96,6 @@ struct TreeInput {
   std::span<const double> h;       // SPH support radius of the gas, size n_gas (or empty: 0)
 };
 
-// Gas particles collected by Tree::collect_gas, as a structure of arrays
-// (so that scans over them vectorise): tree positions, h^2, store index.
-// The arrays are kept at their capacity and only the first n entries hold
-// candidates, so that a gather writes each leaf without branches or
-// per-element checks, and a reused buffer allocates nothing.
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 namespace simd {
 // The lanes of v selected by m, packed to the front and stored as a whole
@@ -149,15 +144,20 @@ inline __mmask8 within_reach(__mmask8 live, __m512d d2, __m512d h, double r, dou
 }  // namespace simd
 #endif
 
+// Gas particles collected by Tree::collect_gas, as a structure of arrays
+// (so that scans over them vectorise): tree positions, h, store index.
+// The arrays are kept at their capacity and only the first n entries hold
+// candidates, so that a gather writes each leaf without branches or
+// per-element checks, and a reused buffer allocates nothing.
 struct GasCandidates {
-  std::vector<double> x, y, z, h, hh;
+  std::vector<double> x, y, z, h;
   std::vector<std::uint32_t> j;
   std::size_t n = 0;
   // Room for `more` entries past n.
   void reserve_more(std::size_t more) {
     if (n + more <= j.size()) return;
     const std::size_t cap = std::max<std::size_t>(2 * (n + more), 256);
-    for (auto* v : {&x, &y, &z, &h, &hh}) v->resize(cap);
+    for (auto* v : {&x, &y, &z, &h}) v->resize(cap);
     j.resize(cap);
   }
 };
@@ -388,7 +388,7 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
       },
       [&](std::uint32_t first, std::uint32_t end) {
         out.reserve_more(end - first + 8);  // (+8: the packed stores write whole vectors)
-        double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
+        double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data();
         std::uint32_t* oj = out.j.data();
         std::size_t n = out.n;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -407,7 +407,6 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
           simd::store_packed(oy + n, keep, y);
           simd::store_packed(oz + n, keep, z);
           simd::store_packed(oh + n, keep, h);
-          simd::store_packed(ohh + n, keep, _mm512_mul_pd(h, h));
           simd::store_packed(oj + n, keep, ord);
           n += static_cast<std::size_t>(__builtin_popcount(keep));
         }
@@ -415,14 +414,13 @@ inline void Tree::collect_gas(const Vec3& c, double r, double pad, bool scatter,
         // Every particle is written at slot n; the slot is kept (n advances)
         // when it passes the test, so the loop has no data-dependent branch.
         for (std::uint32_t k = first; k < end; ++k) {
-          const double a = wrap(pos_[k][0] - c[0]), b = wrap(pos_[k][1] - c[1]), d = wrap(pos_[k][2] - c[2]);
+          const double a = wrap(px_[k] - c[0]), b = wrap(py_[k] - c[1]), d = wrap(pz_[k] - c[2]);
           const double h = h_[k];
           const double lim = scatter ? std::max(r, h + pad) : r;
-          ox[n] = pos_[k][0];
-          oy[n] = pos_[k][1];
-          oz[n] = pos_[k][2];
+          ox[n] = px_[k];
+          oy[n] = py_[k];
+          oz[n] = pz_[k];
           oh[n] = h;
-          ohh[n] = h * h;
           oj[n] = order_[k];
           const bool keep = (a * a + b * b + d * d < (scatter ? lim * lim : r2)) & (order_[k] < n_gas_);
           n += keep;
@@ -437,10 +435,9 @@ inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r,
   out.n = 0;
   out.reserve_more(from.n + 8);  // (+8: the packed stores write whole vectors)
   const std::size_t n = from.n;
-  const double *px = from.x.data(), *py = from.y.data(), *pz = from.z.data(), *ph = from.h.data(),
-               *phh = from.hh.data();
+  const double *px = from.x.data(), *py = from.y.data(), *pz = from.z.data(), *ph = from.h.data();
   const std::uint32_t* pj = from.j.data();
-  double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data(), *ohh = out.hh.data();
+  double *ox = out.x.data(), *oy = out.y.data(), *oz = out.z.data(), *oh = out.h.data();
   std::uint32_t* oj = out.j.data();
   [[maybe_unused]] const double r2 = r * r;  // (the scalar loop)
   std::size_t m = 0;
@@ -459,7 +456,6 @@ inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r,
     simd::store_packed(oy + m, keep, y);
     simd::store_packed(oz + m, keep, z);
     simd::store_packed(oh + m, keep, h);
-    simd::store_packed(ohh + m, keep, _mm512_maskz_loadu_pd(live, phh + k));
     simd::store_packed(oj + m, keep, _mm256_maskz_loadu_epi32(live, pj + k));
     m += static_cast<std::size_t>(__builtin_popcount(keep));
   }
@@ -471,7 +467,6 @@ inline void Tree::filter_gas(const GasCandidates& from, const Vec3& c, double r,
     oy[m] = py[k];
     oz[m] = pz[k];
     oh[m] = ph[k];
-    ohh[m] = phh[k];
     oj[m] = pj[k];
     m += a * a + b * b + d * d < (scatter ? lim * lim : r2);
   }
