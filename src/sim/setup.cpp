@@ -286,6 +286,8 @@ void Simulation::add_fields() {
     col_.entropy_rate = &store_.get<double>(sph::field::entropy_rate);
     col_.density = &store_.get<double>(sph::field::density);
     col_.hsml = &store_.get<double>(sph::field::hsml);
+    // (sph::ThermoOnRead's stamps: a column from the start, as a checkpoint has it)
+    store_.add<std::uint32_t>(sph::field::thermo_epoch, Family::Gas);
     // which density each gas particle last had: decoupled sum (0) or the fallback (1)
     if (decoupling_.on) store_.add<std::uint8_t>(kDensityFallback, Family::Gas);
   }

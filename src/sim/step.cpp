@@ -217,10 +217,32 @@ void Simulation::drift_to(time::Tick ti) {
       g.hsml[i] *= f;
       g.rho[i] /= f * f * f;
     }
-    // Every gas particle's pressure at t (all_gas_ follows the store: on_store_changed).
-    sph::update_thermodynamics(store_, sph_, all_gas_);
+    // Pressure, sound speed, u and Balsara factor at t: on one rank computed
+    // when the loops first read them (thermo_on_read), so that a step with
+    // few active particles does not compute them for all gas; on several
+    // here for every local particle (all_gas_ follows the store), since the
+    // replica gathers them.
+    if (distributed_) sph::update_thermodynamics(store_, sph_, all_gas_);
+    else new_thermo_epoch();
   }
   ti_now_ = ti;
+}
+
+void Simulation::new_thermo_epoch() {
+  if (++thermo_epoch_ != sph::ThermoOnRead::kComputing) return;
+  // (after 2^32 - 2 drifts: stamps that old could equal the new epoch)
+  if (store_.has(sph::field::thermo_epoch)) {
+    auto& stamp = store_.get<std::uint32_t>(sph::field::thermo_epoch);
+    std::fill(stamp.begin(), stamp.end(), 0u);
+  }
+  thermo_epoch_ = 1;
+}
+
+std::optional<sph::ThermoOnRead> Simulation::thermo_on_read() {
+  // (start-up: every gas particle is active and computed by the start-up's
+  // own updates, while its first density pass has no entropy yet)
+  if (distributed_ || !hydro_on_ || (steps_ == 0 && ti_now_ == 0)) return std::nullopt;
+  return sph::ThermoOnRead(store_, sph_, thermo_epoch_);
 }
 
 void Simulation::find_active() {
@@ -334,7 +356,8 @@ void Simulation::compute_density() {
   hold_density_jumps(rep, ws_active_gas(), u_predicted, rho_predicted);
   // At start-up the entropy is only known after the density (start_up).
   if (running) {
-    sph::update_thermodynamics(s, sph_, ws_active_gas());
+    const auto on_read = thermo_on_read();
+    sph::update_thermodynamics(s, sph_, ws_active_gas(), on_read ? &*on_read : nullptr);
     density_renewal_ += active_gas_thermal_energy() - e_predicted;
   }
   share_active_gas();
@@ -347,7 +370,12 @@ void Simulation::compute_density() {
 // failure of a step does.
 sph::DensityReport Simulation::density_loop(std::span<const std::size_t> w) {
   try {
-    return hydro_density(ws(), gas_tree_, sph_, w, decoupling_, box_size_);
+    const auto on_read = thermo_on_read();
+    // The decoupling reads the targets' sound speeds while other threads
+    // change the targets' densities: their values of this epoch come first.
+    if (on_read && decoupling_.on)
+      for (const std::size_t i : w) (*on_read)(i);
+    return hydro_density(ws(), gas_tree_, sph_, w, decoupling_, box_size_, on_read ? &*on_read : nullptr);
   } catch (const Error& e) {
     fail(e.what());
   }
@@ -439,9 +467,10 @@ void Simulation::compute_hydro_forces() {
   auto& acc = s.get<Vec3>("Acceleration");
   if (hydro_on_ && !ws_active_gas().empty()) {
     const auto timer = timed(Area::sph_force);
+    const auto on_read = thermo_on_read();
     decoupling_unbalanced_ +=
         hydro_forces(s, gas_tree_, sph_, ws_active_gas(), gas_steps(s, started_ && steps_ > 0), decoupling_, box_size_,
-                     limiter_on_ ? &force_pairs_ : nullptr)
+                     limiter_on_ ? &force_pairs_ : nullptr, on_read ? &*on_read : nullptr)
             .unbalanced_energy;
   }
   // Total acceleration of the active particles.
@@ -545,8 +574,9 @@ void Simulation::apply_timestep_limiter() {
   // (multi-rank: the replica learns the new steps of every rank's active gas)
   if (distributed_) share_new_steps();
   ParticleStore& s = ws();
+  const auto on_read = thermo_on_read();
   sph::LimiterResult lim = hydro_limiter(s, gas_tree_, ws_active_gas(), gas_steps(s, true), decoupling_, box_size_,
-                                         &force_pairs_, &limiter_scratch_);
+                                         &force_pairs_, &limiter_scratch_, on_read ? &*on_read : nullptr);
   for (std::size_t k = 0; k < active_gas_.size(); ++k) {
     const std::size_t i = active_gas_[k];
     const int b = time::bin_for_timestep(lim.dt[k] * (1 + 1e-12), seg_);

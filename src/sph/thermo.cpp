@@ -19,16 +19,37 @@ namespace {
 bool positive_finite(double x) { return x > 0.0 && std::isfinite(x); }
 }  // namespace
 
-void update_thermodynamics(ParticleStore& store, const Params& p, std::span<const std::size_t> gas) {
+GasThermo thermodynamics_of(const GasState& g, const Params& p, std::size_t i) {
+  if (!positive_finite(g.rho[i])) bad_value(g, i, "density", g.rho[i]);
+  if (!positive_finite(g.entropy[i])) bad_value(g, i, "entropy A", g.entropy[i]);
+  GasThermo t;
+  t.pressure = pressure_from_entropy(g.entropy[i], g.rho[i], p.gamma);
+  t.sound = std::sqrt(p.gamma * t.pressure / g.rho[i]);
+  t.u = u_from_entropy(g.entropy[i], g.rho[i], p.gamma);
+  t.balsara = balsara_factor(g.div_v[i], g.curl_v[i], t.sound, g.hsml[i], p.balsara_eps);
+  return t;
+}
+
+void update_thermodynamics(ParticleStore& store, const Params& p, std::span<const std::size_t> gas,
+                           const ThermoOnRead* on_read) {
   const GasState g = bind_gas(store);
   for (const std::size_t i : gas) {
-    if (!positive_finite(g.rho[i])) bad_value(g, i, "density", g.rho[i]);
-    if (!positive_finite(g.entropy[i])) bad_value(g, i, "entropy A", g.entropy[i]);
-    g.pressure[i] = pressure_from_entropy(g.entropy[i], g.rho[i], p.gamma);
-    g.sound[i] = std::sqrt(p.gamma * g.pressure[i] / g.rho[i]);
-    g.u[i] = u_from_entropy(g.entropy[i], g.rho[i], p.gamma);
-    g.balsara[i] = balsara_factor(g.div_v[i], g.curl_v[i], g.sound[i], g.hsml[i], p.balsara_eps);
+    const GasThermo t = thermodynamics_of(g, p, i);
+    g.pressure[i] = t.pressure;
+    g.sound[i] = t.sound;
+    g.u[i] = t.u;
+    g.balsara[i] = t.balsara;
+    if (on_read) on_read->mark(i);
   }
+}
+
+ThermoOnRead::ThermoOnRead(ParticleStore& store, const Params& p, std::uint32_t epoch)
+    : g_(bind_gas(store)),
+      p_(p),
+      stamp_(store.add<std::uint32_t>(field::thermo_epoch, Family::Gas).data()),
+      epoch_(epoch) {
+  if (epoch == 0 || epoch == kComputing)
+    throw Error("SPH: thermodynamics epoch " + std::to_string(epoch) + " is reserved");
 }
 
 void entropy_from_internal_energy(ParticleStore& store, const Params& p, std::span<const std::size_t> gas) {

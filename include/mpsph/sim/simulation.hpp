@@ -30,6 +30,7 @@
 #include "mpsph/sim/outputs.hpp"
 #include "mpsph/sph/decoupling.hpp"
 #include "mpsph/sph/params.hpp"
+#include "mpsph/sph/thermo.hpp"
 #include "mpsph/sph/timestep.hpp"
 #include "mpsph/time/timeline.hpp"
 #include "mpsph/tree/tree.hpp"
@@ -255,6 +256,7 @@ class Simulation final : private RunAccess {
     f("updates", s.updates_);
     f("gas_updates", s.gas_updates_);
     f("snapshot_number", s.snapshot_number_);
+    f("thermo_epoch", s.thermo_epoch_);
   }
   void write_stop_snapshot();  // MaxSteps: a snapshot of the time reached
   void check_finite();
@@ -295,6 +297,12 @@ class Simulation final : private RunAccess {
   const std::vector<std::size_t>& ws_active() const { return distributed_ ? w_active_ : active_; }
   const std::vector<std::size_t>& ws_active_gas() const { return distributed_ ? w_active_gas_ : active_gas_; }
   const std::vector<double>& ws_hsoft() const { return distributed_ ? w_hsoft_ : hsoft_; }
+  // The gas's pressure, sound speed, u and Balsara factor, computed when the
+  // loops first read them after a drift (sph::ThermoOnRead), on one rank; on
+  // several (nullopt) the drift computes every local particle's, which the
+  // replica gathers.
+  std::optional<sph::ThermoOnRead> thermo_on_read();
+  void new_thermo_epoch();
 
   double dt_of(std::size_t i) const { return seg_.interval(0, time::bin_ticks((*bin_)[i])); }
   double step_begin_time(std::size_t i) const { return seg_.time((*ti_begin_)[i]); }
@@ -376,7 +384,8 @@ class Simulation final : private RunAccess {
   std::vector<std::size_t> active_, active_gas_;
   std::vector<std::size_t> woken_now_;  // woken this step into a step that ends now (close_woken_steps)
   std::vector<int> woken_cap_;          // ... and the bin the limiter allows them
-  std::vector<std::size_t> all_gas_;  // 0 .. n_gas-1, for the drift's pressure prediction
+  std::vector<std::size_t> all_gas_;  // 0 .. n_gas-1 (multi-rank: the drift's pressure prediction)
+  std::uint32_t thermo_epoch_ = 1;    // advanced by each drift (thermo_on_read)
   sph::StepLengths::BinTable bin_steps_{};  // step length of each time bin (the limiters' StepLengths)
   sph::LimiterScratch limiter_scratch_;
   sph::PairLists force_pairs_;  // the force loop's pairs, for the limiter (sph/pair_lists.hpp)

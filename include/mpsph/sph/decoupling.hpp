@@ -13,7 +13,8 @@
 // sums are one-sided (hot ignores cold, cold still counts hot), force-type
 // sums drop the pair for both partners. It reads the columns the loops use
 // at the same time: Entropy (predicted), PredictedVelocity (or Velocities)
-// and SoundSpeed, and the positions with the periodic minimum image.
+// and SoundSpeed (with `on_read`, as computed on first read: thermo.hpp), and
+// the positions with the periodic minimum image.
 
 #include <cmath>
 #include <cstddef>
@@ -21,6 +22,7 @@
 
 #include "mpsph/core/particles.hpp"
 #include "mpsph/sph/gas_state.hpp"
+#include "mpsph/sph/thermo.hpp"
 
 namespace mpsph::sph {
 
@@ -41,12 +43,13 @@ class EntropyDecoupling {
 
   // g must stay bound (no resize/reorder of the store) while this is used.
   // box_size > 0: periodic cube, separations by the minimum image.
-  EntropyDecoupling(const GasState& g, double alpha, ShockTest test = ShockTest::Abs, double box_size = 0.0)
-      : pos_(g.pos), vel_(g.vel), entropy_(g.entropy), sound_(g.sound), alpha_(alpha), test_(test),
-        box_(box_size) {}
+  EntropyDecoupling(const GasState& g, double alpha, ShockTest test = ShockTest::Abs, double box_size = 0.0,
+                    const ThermoOnRead* on_read = nullptr)
+      : pos_(g.pos), vel_(g.vel), entropy_(g.entropy), sound_(g.sound), on_read_(on_read), alpha_(alpha),
+        test_(test), box_(box_size) {}
 
   // True when i ignores j.
-  bool operator()(std::size_t i, std::size_t j) const noexcept {
+  bool operator()(std::size_t i, std::size_t j) const {
     // Written so that alpha = inf (or A_j = 0 with alpha = inf) never excludes.
     if (!(entropy_[i] > alpha_ * entropy_[j])) return false;
     if (test_ == ShockTest::Literal) return true;
@@ -72,7 +75,10 @@ class EntropyDecoupling {
     return -vdotr / std::sqrt(r2);
   }
 
-  double mean_sound_speed(std::size_t i, std::size_t j) const noexcept { return 0.5 * (sound_[i] + sound_[j]); }
+  double mean_sound_speed(std::size_t i, std::size_t j) const {
+    if (on_read_) return 0.5 * ((*on_read_)(i).sound + (*on_read_)(j).sound);
+    return 0.5 * (sound_[i] + sound_[j]);
+  }
   double alpha() const noexcept { return alpha_; }
   ShockTest shock_test() const noexcept { return test_; }
 
@@ -81,12 +87,14 @@ class EntropyDecoupling {
   const Vec3* vel_;
   const double* entropy_;
   const double* sound_;
+  const ThermoOnRead* on_read_;
   double alpha_;
   ShockTest test_;
   double box_;
 };
 
 // Binds the store's gas columns (adding missing ones) and builds the predicate.
-EntropyDecoupling make_decoupling(ParticleStore& store, const DecouplingParams& p, double box_size);
+EntropyDecoupling make_decoupling(ParticleStore& store, const DecouplingParams& p, double box_size,
+                                  const ThermoOnRead* on_read = nullptr);
 
 }  // namespace mpsph::sph

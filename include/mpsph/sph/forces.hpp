@@ -9,7 +9,8 @@
 // from expressions symmetric in (i, j), and momentum is conserved to round-off.
 //
 // Inputs: Density, SmoothingLength, GradHFactor, Pressure, SoundSpeed,
-// BalsaraFactor of all gas (inactive ones as last computed / predicted),
+// BalsaraFactor of all gas (inactive ones as last computed / predicted; with
+// `on_read`, the last three as computed on first read, thermo.hpp),
 // and, for the viscosity limiter, each gas particle's current step length
 // dt_gas[j] (step_lengths.hpp; empty: no limiter).
 // Outputs for active particles: HydroAcceleration, EntropyRate (dA/dt),
@@ -32,6 +33,7 @@
 #include "mpsph/sph/pair_lists.hpp"
 #include "mpsph/sph/params.hpp"
 #include "mpsph/sph/step_lengths.hpp"
+#include "mpsph/sph/thermo.hpp"
 
 namespace mpsph::sph {
 
@@ -127,8 +129,12 @@ void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double m
 template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
 ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Params& p,
                            std::span<const std::size_t> active, StepLengths dt_gas,
-                           const Excl& excl = {}, PairLists* pairs_out = nullptr) {
+                           const Excl& excl = {}, PairLists* pairs_out = nullptr,
+                           const ThermoOnRead* on_read = nullptr) {
   const GasState g = bind_gas(store);
+  const auto thermo = [&](std::size_t j) {
+    return on_read ? (*on_read)(j) : GasThermo{g.pressure[j], g.sound[j], g.u[j], g.balsara[j]};
+  };
   const bool limiter = p.viscosity_limiter && !dt_gas.empty();
   if (!dt_gas.empty() && dt_gas.size() != g.n)
     throw Error("SPH forces: step-length array has " + std::to_string(dt_gas.size()) + " entries for " +
@@ -145,9 +151,10 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
   if (pairs_out) pairs_out->prepare(active);
   visit_gas_targets(finder, g, active, true, /*threads=*/true, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
-    const double hi = g.hsml[i], rhoi = g.rho[i], ci = g.sound[i], mi = g.mass[i];
-    const double termi = detail::pressure_term(g.grad_h[i], g.pressure[i], rhoi);
-    const double fbi = g.balsara[i];
+    const GasThermo ti = thermo(i);
+    const double hi = g.hsml[i], rhoi = g.rho[i], ci = ti.sound, mi = g.mass[i];
+    const double termi = detail::pressure_term(g.grad_h[i], ti.pressure, rhoi);
+    const double fbi = ti.balsara;
     const Vec3& vi = g.vel[i];
     Vec3 acc{0.0, 0.0, 0.0};
     double dadt_sum = 0.0, vsig_max = 0.0, unbalanced_sum = 0.0;
@@ -172,6 +179,8 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
           return;
         }
       }
+      // (read before the limiter lists j: every particle it may wake is up to date)
+      const GasThermo tj = thermo(j);
       if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));  // (the limiter's neighbours)
       if (r2 <= 0.0) return;  // coincident particles have no line of centres
       b.reserve_more();
@@ -182,9 +191,9 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       b.r2[m] = r2;
       b.h[m] = hj;
       b.rho[m] = g.rho[j];
-      b.c[m] = g.sound[j];
-      b.fb[m] = g.balsara[j];
-      b.term[m] = detail::pressure_term(g.grad_h[j], g.pressure[j], g.rho[j]);
+      b.c[m] = tj.sound;
+      b.fb[m] = tj.balsara;
+      b.term[m] = detail::pressure_term(g.grad_h[j], tj.pressure, g.rho[j]);
       b.m[m] = g.mass[j];
       b.vx[m] = g.vel[j][0];
       b.vy[m] = g.vel[j][1];

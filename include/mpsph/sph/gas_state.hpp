@@ -30,6 +30,9 @@ inline constexpr const char* entropy_rate = "EntropyRate";  // dA/dt
 // drift predicts A from (added by the integrator, sim/).
 inline constexpr const char* entropy_mid = "EntropyMidStep";
 inline constexpr const char* max_vsig = "MaxSignalVelocity";
+// The epoch in which Pressure, SoundSpeed, InternalEnergy and BalsaraFactor
+// were last computed (sph::ThermoOnRead); 0: never.
+inline constexpr const char* thermo_epoch = "ThermoEpoch";
 // If this Gas-family Vec3 column exists, the loops use it as the velocity
 // (the integrator's predicted velocity at the current time); else Velocities.
 inline constexpr const char* predicted_velocity = "PredictedVelocity";

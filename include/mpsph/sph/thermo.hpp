@@ -2,12 +2,15 @@
 // Equation of state in terms of the entropic function A = P / rho^gamma
 // (physics.md §2.3), and the per-particle quantities derived from it.
 
+#include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
 #include "mpsph/core/particles.hpp"
+#include "mpsph/sph/gas_state.hpp"
 #include "mpsph/sph/params.hpp"
 
 namespace mpsph::sph {
@@ -25,10 +28,72 @@ inline double balsara_factor(double div_v, double curl_v, double c, double h, do
   return denom > 0.0 ? d / denom : 0.0;
 }
 
-// For each listed gas particle: P, c, u and the Balsara factor from A, rho,
-// H, div v and |curl v|. Throws mpsph::Error naming the particle if A or rho
-// is not positive and finite.
-void update_thermodynamics(ParticleStore& store, const Params& p, std::span<const std::size_t> gas);
+// What follows from a gas particle's A, rho, H, div v and |curl v|.
+struct GasThermo {
+  double pressure, sound, u, balsara;
+};
+
+// Gas particle i's GasThermo. Throws mpsph::Error naming the particle if A or
+// rho is not positive and finite.
+GasThermo thermodynamics_of(const GasState& g, const Params& p, std::size_t i);
+
+class ThermoOnRead;
+
+// For each listed gas particle: P, c, u and the Balsara factor
+// (thermodynamics_of) into its columns; with `on_read`, also marked as
+// computed in its current epoch.
+void update_thermodynamics(ParticleStore& store, const Params& p, std::span<const std::size_t> gas,
+                           const ThermoOnRead* on_read = nullptr);
+
+// P, c, u and the Balsara factor of gas computed when the SPH loops first read
+// them after a drift, so that a step computes them for the active particles
+// and their neighbours only, not for every gas particle (docs/performance.md,
+// issue 19 item 3). The drift starts a new epoch; each gas particle carries
+// the epoch its columns were computed in (the ThermoEpoch column, which moves
+// with the store). A read of a particle of an older epoch computes its values
+// from its present A, rho, H, div v and |curl v|, which the drift predicted
+// and nothing changes before its first read (the loops' targets are brought
+// up to date before any thread changes them), so the values are those the
+// drift would have computed for every particle. Reads may come from several
+// threads: the first to claim the particle stores the values, the others use
+// their own copy of the same values.
+class ThermoOnRead {
+ public:
+  static constexpr std::uint32_t kComputing = 0xffffffffu;  // a thread is storing the values
+
+  // epoch: the current one, never 0 (the column starts at 0, "never computed")
+  // and never kComputing. The store must not be resized or reordered while
+  // this is in use.
+  ThermoOnRead(ParticleStore& store, const Params& p, std::uint32_t epoch);
+
+  // Particle j's values in this epoch, computed and stored if they were not.
+  GasThermo operator()(std::size_t j) const {
+    const std::atomic_ref<std::uint32_t> stamp(stamp_[j]);
+    std::uint32_t seen = stamp.load(std::memory_order_acquire);
+    if (seen == epoch_) return {g_.pressure[j], g_.sound[j], g_.u[j], g_.balsara[j]};
+    const GasThermo t = thermodynamics_of(g_, p_, j);
+    if (seen != kComputing && stamp.compare_exchange_strong(seen, kComputing, std::memory_order_acquire)) {
+      store_values(j, t);
+      stamp.store(epoch_, std::memory_order_release);
+    }
+    return t;
+  }
+  // Marks j's columns as computed in this epoch (update_thermodynamics has written them).
+  void mark(std::size_t j) const { std::atomic_ref<std::uint32_t>(stamp_[j]).store(epoch_, std::memory_order_release); }
+  std::uint32_t epoch() const { return epoch_; }
+
+ private:
+  void store_values(std::size_t j, const GasThermo& t) const {
+    g_.pressure[j] = t.pressure;
+    g_.sound[j] = t.sound;
+    g_.u[j] = t.u;
+    g_.balsara[j] = t.balsara;
+  }
+  GasState g_;
+  Params p_;
+  std::uint32_t* stamp_;
+  std::uint32_t epoch_;
+};
 
 // Start-up conversion (physics.md §2.3): A = (gamma-1) u / rho^(gamma-1) from
 // the InternalEnergy column and a density already computed, then
