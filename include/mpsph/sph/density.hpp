@@ -84,7 +84,9 @@ struct DensityPairs {
   std::vector<double> w, dwdh, fdiv, fcx, fcy, fcz;  // per-neighbour terms
   std::size_t n = 0;
   void reserve_more() {
-    if (n < dx.size()) return;
+    if (n >= dx.size()) [[unlikely]] grow();
+  }
+  [[gnu::noinline]] void grow() {
     const std::size_t cap = std::max<std::size_t>(2 * dx.size(), 64);
     for (auto* v : {&dx, &dy, &dz, &r2, &m, &vx, &vy, &vz, &w, &dwdh, &fdiv, &fcx, &fcy, &fcz}) v->resize(cap);
   }

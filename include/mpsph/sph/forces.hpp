@@ -58,14 +58,16 @@ inline double pressure_term(double f, double p, double rho) { return f * p / (rh
 // pairs in one vectorised loop and summed in neighbour order afterwards, so
 // the sums are those of a pair-by-pair loop, bit for bit. Kept per thread.
 struct ForcePairs {
-  std::vector<double> dx, dy, dz, r2, h, rho, c, fb, term, m, vx, vy, vz, dt;
+  std::vector<double> dx, dy, dz, r2, h, rho, c, fb, f, p, m, vx, vy, vz, dt;  // f: GradHFactor, p: pressure
   // The loop's results per pair.
   std::vector<double> fac, dadt, vsig, limited;  // limited: 1 where the viscosity limiter bit
   std::size_t n = 0;
   void reserve_more() {
-    if (n < dx.size()) return;
+    if (n >= dx.size()) [[unlikely]] grow();
+  }
+  [[gnu::noinline]] void grow() {
     const std::size_t cap = std::max<std::size_t>(2 * dx.size(), 64);
-    for (auto* v : {&dx, &dy, &dz, &r2, &h, &rho, &c, &fb, &term, &m, &vx, &vy, &vz, &dt, &fac, &dadt, &vsig, &limited})
+    for (auto* v : {&dx, &dy, &dz, &r2, &h, &rho, &c, &fb, &f, &p, &m, &vx, &vy, &vz, &dt, &fac, &dadt, &vsig, &limited})
       v->resize(cap);
   }
 };
@@ -86,7 +88,8 @@ void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double m
   const double* __restrict brho = b.rho.data();
   const double* __restrict bc = b.c.data();
   const double* __restrict bfb = b.fb.data();
-  const double* __restrict bterm = b.term.data();
+  const double* __restrict bf = b.f.data();
+  const double* __restrict bp = b.p.data();
   const double* __restrict bm = b.m.data();
   const double* __restrict bvx = b.vx.data();
   const double* __restrict bvy = b.vy.data();
@@ -118,7 +121,8 @@ void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double m
       visc = bites ? cap : visc;
       lim = bites ? 1.0 : 0.0;
     }
-    bfac[m] = bm[m] * ((termi * dwi + bterm[m] * dwj) + visc * dw_mean) / r;
+    const double termj = pressure_term(bf[m], bp[m], brho[m]);
+    bfac[m] = bm[m] * ((termi * dwi + termj * dwj) + visc * dw_mean) / r;
     bdadt[m] = bm[m] * visc * dw_mean * vdotr / r;
     bvsig[m] = vsig;
     blim[m] = lim;
@@ -193,7 +197,8 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       b.rho[m] = g.rho[j];
       b.c[m] = tj.sound;
       b.fb[m] = tj.balsara;
-      b.term[m] = detail::pressure_term(g.grad_h[j], tj.pressure, g.rho[j]);
+      b.f[m] = g.grad_h[j];
+      b.p[m] = tj.pressure;
       b.m[m] = g.mass[j];
       b.vx[m] = g.vel[j][0];
       b.vy[m] = g.vel[j][1];
