@@ -125,6 +125,7 @@ void Simulation::check_geometry() const {
 
 void Simulation::on_store_changed() {
   force_pairs_.invalidate();
+  thermo_on_read_.reset();
   eps_.resize(store_.size());
   hsoft_.resize(store_.size());
   for (std::size_t i = 0; i < store_.size(); ++i) {

@@ -238,11 +238,13 @@ void Simulation::new_thermo_epoch() {
   thermo_epoch_ = 1;
 }
 
-std::optional<sph::ThermoOnRead> Simulation::thermo_on_read() {
+const sph::ThermoOnRead* Simulation::thermo_on_read() {
   // (start-up: every gas particle is active and computed by the start-up's
   // own updates, while its first density pass has no entropy yet)
-  if (distributed_ || !hydro_on_ || (steps_ == 0 && ti_now_ == 0)) return std::nullopt;
-  return sph::ThermoOnRead(store_, sph_, thermo_epoch_);
+  if (distributed_ || !hydro_on_ || (steps_ == 0 && ti_now_ == 0)) return nullptr;
+  if (!thermo_on_read_ || !thermo_on_read_->binds(store_)) thermo_on_read_.emplace(store_, sph_, thermo_epoch_);
+  else thermo_on_read_->set_epoch(thermo_epoch_);
+  return &*thermo_on_read_;
 }
 
 void Simulation::find_active() {
@@ -356,8 +358,8 @@ void Simulation::compute_density() {
   hold_density_jumps(rep, ws_active_gas(), u_predicted, rho_predicted);
   // At start-up the entropy is only known after the density (start_up).
   if (running) {
-    const auto on_read = thermo_on_read();
-    sph::update_thermodynamics(s, sph_, ws_active_gas(), on_read ? &*on_read : nullptr);
+    const sph::ThermoOnRead* on_read = thermo_on_read();
+    sph::update_thermodynamics(s, sph_, ws_active_gas(), on_read);
     density_renewal_ += active_gas_thermal_energy() - e_predicted;
   }
   share_active_gas();
@@ -370,12 +372,12 @@ void Simulation::compute_density() {
 // failure of a step does.
 sph::DensityReport Simulation::density_loop(std::span<const std::size_t> w) {
   try {
-    const auto on_read = thermo_on_read();
+    const sph::ThermoOnRead* on_read = thermo_on_read();
     // The decoupling reads the targets' sound speeds while other threads
     // change the targets' densities: their values of this epoch come first.
     if (on_read && decoupling_.on)
       for (const std::size_t i : w) (*on_read)(i);
-    return hydro_density(ws(), gas_tree_, sph_, w, decoupling_, box_size_, on_read ? &*on_read : nullptr);
+    return hydro_density(ws(), gas_tree_, sph_, w, decoupling_, box_size_, on_read);
   } catch (const Error& e) {
     fail(e.what());
   }
@@ -467,10 +469,10 @@ void Simulation::compute_hydro_forces() {
   auto& acc = s.get<Vec3>("Acceleration");
   if (hydro_on_ && !ws_active_gas().empty()) {
     const auto timer = timed(Area::sph_force);
-    const auto on_read = thermo_on_read();
+    const sph::ThermoOnRead* on_read = thermo_on_read();
     decoupling_unbalanced_ +=
         hydro_forces(s, gas_tree_, sph_, ws_active_gas(), gas_steps(s, started_ && steps_ > 0), decoupling_, box_size_,
-                     limiter_on_ ? &force_pairs_ : nullptr, on_read ? &*on_read : nullptr)
+                     limiter_on_ ? &force_pairs_ : nullptr, on_read)
             .unbalanced_energy;
   }
   // Total acceleration of the active particles.
@@ -574,9 +576,9 @@ void Simulation::apply_timestep_limiter() {
   // (multi-rank: the replica learns the new steps of every rank's active gas)
   if (distributed_) share_new_steps();
   ParticleStore& s = ws();
-  const auto on_read = thermo_on_read();
+  const sph::ThermoOnRead* on_read = thermo_on_read();
   sph::LimiterResult lim = hydro_limiter(s, gas_tree_, ws_active_gas(), gas_steps(s, true), decoupling_, box_size_,
-                                         &force_pairs_, &limiter_scratch_, on_read ? &*on_read : nullptr);
+                                         &force_pairs_, &limiter_scratch_, on_read);
   for (std::size_t k = 0; k < active_gas_.size(); ++k) {
     const std::size_t i = active_gas_[k];
     const int b = time::bin_for_timestep(lim.dt[k] * (1 + 1e-12), seg_);

@@ -376,8 +376,8 @@ void Simulation::renew_density_keeping_energy(std::span<const std::size_t> local
       hold_thermal_energy(store_, i, sph::entropy_from_u(target[k], rho, gamma));
       moved = moved || std::abs(rho / rho_old[k] - 1.0) > 1e-3;
     }
-    const auto on_read = thermo_on_read();
-    sph::update_thermodynamics(store_, sph_, local, on_read ? &*on_read : nullptr);
+    const sph::ThermoOnRead* on_read = thermo_on_read();
+    sph::update_thermodynamics(store_, sph_, local, on_read);
     if (!comm_.any(moved)) break;
   }
   if (distributed_) {
@@ -401,8 +401,8 @@ void Simulation::renew_density(std::span<const std::size_t> local) {
   ParticleStore& s = ws();
   // (the callers decide what the particles' energies do across the renewal)
   hold_density_jumps(density_loop(w), w, {}, {});
-  const auto on_read = thermo_on_read();
-  sph::update_thermodynamics(s, sph_, w, on_read ? &*on_read : nullptr);
+  const sph::ThermoOnRead* on_read = thermo_on_read();
+  sph::update_thermodynamics(s, sph_, w, on_read);
   if (distributed_) {
     const auto t = timed(Area::communication);
     replica_.share(world_, w, w, world_, comm_);

@@ -29,8 +29,8 @@ void Simulation::add_thermal_energy(std::size_t i, double dU) {
   a[i] += da;
   a_mid[i] += da;
   const std::size_t one[1] = {i};
-  const auto on_read = thermo_on_read();
-  sph::update_thermodynamics(store_, sph_, one, on_read ? &*on_read : nullptr);
+  const sph::ThermoOnRead* on_read = thermo_on_read();
+  sph::update_thermodynamics(store_, sph_, one, on_read);
 }
 
 void Simulation::wake(std::size_t j, double max_step) {
@@ -58,7 +58,7 @@ bool Simulation::wake_into_bin(std::size_t j, int new_bin) {
   if (hydro_on_ && j < store_.n_gas()) {
     // Its pressure and sound speed stay those of the drift until its
     // density is renewed, as for every other particle: fixed before A moves.
-    if (const auto on_read = thermo_on_read()) (*on_read)(j);
+    if (const sph::ThermoOnRead* on_read = thermo_on_read()) (*on_read)(j);
     auto& a_mid = (*col_.entropy_mid)[j];
     const double dadt = (*col_.entropy_rate)[j];
     // (the kicks' entropy safety: a kick may at most halve A)

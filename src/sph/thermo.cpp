@@ -32,7 +32,7 @@ GasThermo thermodynamics_of(const GasState& g, const Params& p, std::size_t i) {
 
 void update_thermodynamics(ParticleStore& store, const Params& p, std::span<const std::size_t> gas,
                            const ThermoOnRead* on_read) {
-  const GasState g = bind_gas(store);
+  const GasState g = on_read ? on_read->gas() : bind_gas(store);  // (one binding per call is not free)
   for (const std::size_t i : gas) {
     const GasThermo t = thermodynamics_of(g, p, i);
     g.pressure[i] = t.pressure;
@@ -44,12 +44,14 @@ void update_thermodynamics(ParticleStore& store, const Params& p, std::span<cons
 }
 
 ThermoOnRead::ThermoOnRead(ParticleStore& store, const Params& p, std::uint32_t epoch)
-    : g_(bind_gas(store)),
-      p_(p),
-      stamp_(store.add<std::uint32_t>(field::thermo_epoch, Family::Gas).data()),
-      epoch_(epoch) {
+    : g_(bind_gas(store)), p_(p), stamp_(store.add<std::uint32_t>(field::thermo_epoch, Family::Gas).data()) {
+  set_epoch(epoch);
+}
+
+void ThermoOnRead::set_epoch(std::uint32_t epoch) {
   if (epoch == 0 || epoch == kComputing)
     throw Error("SPH: thermodynamics epoch " + std::to_string(epoch) + " is reserved");
+  epoch_ = epoch;
 }
 
 void entropy_from_internal_energy(ParticleStore& store, const Params& p, std::span<const std::size_t> gas) {

@@ -299,9 +299,10 @@ class Simulation final : private RunAccess {
   const std::vector<double>& ws_hsoft() const { return distributed_ ? w_hsoft_ : hsoft_; }
   // The gas's pressure, sound speed, u and Balsara factor, computed when the
   // loops first read them after a drift (sph::ThermoOnRead), on one rank; on
-  // several (nullopt) the drift computes every local particle's, which the
-  // replica gathers.
-  std::optional<sph::ThermoOnRead> thermo_on_read();
+  // several (null) the drift computes every local particle's, which the
+  // replica gathers. Kept between calls (binding the columns costs more than
+  // a cooled particle's update).
+  const sph::ThermoOnRead* thermo_on_read();
   void new_thermo_epoch();
 
   double dt_of(std::size_t i) const { return seg_.interval(0, time::bin_ticks((*bin_)[i])); }
@@ -386,6 +387,7 @@ class Simulation final : private RunAccess {
   std::vector<int> woken_cap_;          // ... and the bin the limiter allows them
   std::vector<std::size_t> all_gas_;  // 0 .. n_gas-1 (multi-rank: the drift's pressure prediction)
   std::uint32_t thermo_epoch_ = 1;    // advanced by each drift (thermo_on_read)
+  std::optional<sph::ThermoOnRead> thermo_on_read_;  // (reset by on_store_changed)
   sph::StepLengths::BinTable bin_steps_{};  // step length of each time bin (the limiters' StepLengths)
   sph::LimiterScratch limiter_scratch_;
   sph::PairLists force_pairs_;  // the force loop's pairs, for the limiter (sph/pair_lists.hpp)

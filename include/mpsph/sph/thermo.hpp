@@ -40,8 +40,8 @@ GasThermo thermodynamics_of(const GasState& g, const Params& p, std::size_t i);
 class ThermoOnRead;
 
 // For each listed gas particle: P, c, u and the Balsara factor
-// (thermodynamics_of) into its columns; with `on_read`, also marked as
-// computed in its current epoch.
+// (thermodynamics_of) into its columns; with `on_read` (which must bind
+// `store`), also marked as computed in its current epoch.
 void update_thermodynamics(ParticleStore& store, const Params& p, std::span<const std::size_t> gas,
                            const ThermoOnRead* on_read = nullptr);
 
@@ -81,6 +81,11 @@ class ThermoOnRead {
   // Marks j's columns as computed in this epoch (update_thermodynamics has written them).
   void mark(std::size_t j) const { std::atomic_ref<std::uint32_t>(stamp_[j]).store(epoch_, std::memory_order_release); }
   std::uint32_t epoch() const { return epoch_; }
+  void set_epoch(std::uint32_t epoch);
+  // Whether this still binds `store` (same gas count and position array: a
+  // reorder or resize moves or shrinks them).
+  bool binds(const ParticleStore& store) const { return g_.n == store.n_gas() && g_.pos == store.pos().data(); }
+  const GasState& gas() const { return g_; }
 
  private:
   void store_values(std::size_t j, const GasThermo& t) const {
