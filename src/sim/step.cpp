@@ -217,11 +217,10 @@ void Simulation::drift_to(time::Tick ti) {
       g.hsml[i] *= f;
       g.rho[i] /= f * f * f;
     }
-    // Pressure, sound speed, u and Balsara factor at t: on one rank computed
-    // when the loops first read them (thermo_on_read), so that a step with
-    // few active particles does not compute them for all gas; on several
-    // here for every local particle (all_gas_ follows the store), since the
-    // replica gathers them.
+    // Pressure, sound speed, u and Balsara factor at t: on one rank in a new
+    // epoch, computed by find_active for all gas or on first read; on
+    // several here for every local particle (all_gas_ follows the store),
+    // since the replica gathers them.
     if (distributed_) sph::update_thermodynamics(store_, sph_, all_gas_);
     else new_thermo_epoch();
   }
@@ -229,6 +228,7 @@ void Simulation::drift_to(time::Tick ti) {
 }
 
 void Simulation::new_thermo_epoch() {
+  thermo_mode_due_ = true;
   if (++thermo_epoch_ != sph::ThermoOnRead::kComputing) return;
   // (after 2^32 - 2 drifts: stamps that old could equal the new epoch)
   if (store_.has(sph::field::thermo_epoch)) {
@@ -241,7 +241,7 @@ void Simulation::new_thermo_epoch() {
 const sph::ThermoOnRead* Simulation::thermo_on_read() {
   // (start-up: every gas particle is active and computed by the start-up's
   // own updates, while its first density pass has no entropy yet)
-  if (distributed_ || !hydro_on_ || (steps_ == 0 && ti_now_ == 0)) return nullptr;
+  if (distributed_ || !hydro_on_ || !thermo_on_read_now_ || (steps_ == 0 && ti_now_ == 0)) return nullptr;
   if (!thermo_on_read_ || !thermo_on_read_->binds(store_)) thermo_on_read_.emplace(store_, sph_, thermo_epoch_);
   else thermo_on_read_->set_epoch(thermo_epoch_);
   return &*thermo_on_read_;
@@ -252,6 +252,19 @@ void Simulation::find_active() {
   active_gas_.clear();
   for (std::size_t i : active_)
     if (i < store_.n_gas()) active_gas_.push_back(i);
+  if (thermo_mode_due_) choose_thermo_mode();
+}
+
+// A read through ThermoOnRead checks the particle's epoch on every pair
+// (about 5 ns: the 9000 collapse's force loop took 0.8 s longer when every
+// step read so, while the drift saved 0.37 s), and computing the values of
+// every gas particle at once costs about 30 ns each: with more than one gas
+// particle in kThermoOnReadShare active, this epoch's values are computed
+// here for all gas, and the loops read the columns (docs/performance.md).
+void Simulation::choose_thermo_mode() {
+  thermo_mode_due_ = false;
+  thermo_on_read_now_ = active_gas_.size() * kThermoOnReadShare < store_.n_gas();
+  if (!thermo_on_read_now_) sph::update_thermodynamics(store_, sph_, all_gas_);
 }
 
 // Gravity walks one tree over all particles; the SPH searches a tree over

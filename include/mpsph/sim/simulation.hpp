@@ -304,6 +304,8 @@ class Simulation final : private RunAccess {
   // a cooled particle's update).
   const sph::ThermoOnRead* thermo_on_read();
   void new_thermo_epoch();
+  void choose_thermo_mode();
+  static constexpr std::size_t kThermoOnReadShare = 8;
 
   double dt_of(std::size_t i) const { return seg_.interval(0, time::bin_ticks((*bin_)[i])); }
   double step_begin_time(std::size_t i) const { return seg_.time((*ti_begin_)[i]); }
@@ -388,6 +390,8 @@ class Simulation final : private RunAccess {
   std::vector<std::size_t> all_gas_;  // 0 .. n_gas-1 (multi-rank: the drift's pressure prediction)
   std::uint32_t thermo_epoch_ = 1;    // advanced by each drift (thermo_on_read)
   std::optional<sph::ThermoOnRead> thermo_on_read_;  // (reset by on_store_changed)
+  bool thermo_mode_due_ = false;     // a new epoch began: find_active chooses how it computes
+  bool thermo_on_read_now_ = false;  // this epoch's values are computed on first read
   sph::StepLengths::BinTable bin_steps_{};  // step length of each time bin (the limiters' StepLengths)
   sph::LimiterScratch limiter_scratch_;
   sph::PairLists force_pairs_;  // the force loop's pairs, for the limiter (sph/pair_lists.hpp)
