@@ -48,6 +48,17 @@ ThermoOnRead::ThermoOnRead(ParticleStore& store, const Params& p, std::uint32_t 
   set_epoch(epoch);
 }
 
+void ThermoOnRead::compute_claimed(std::size_t j, std::uint32_t before) const {
+  const std::atomic_ref<std::uint32_t> stamp(stamp_[j]);
+  try {
+    store_values(j, thermodynamics_of(g_, p_, j));
+  } catch (...) {
+    stamp.store(before, std::memory_order_release);
+    throw;
+  }
+  stamp.store(epoch_, std::memory_order_release);
+}
+
 void ThermoOnRead::set_epoch(std::uint32_t epoch) {
   if (epoch == 0 || epoch == kComputing)
     throw Error("SPH: thermodynamics epoch " + std::to_string(epoch) + " is reserved");

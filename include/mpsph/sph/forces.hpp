@@ -59,6 +59,7 @@ inline double pressure_term(double f, double p, double rho) { return f * p / (rh
 // the sums are those of a pair-by-pair loop, bit for bit. Kept per thread.
 struct ForcePairs {
   std::vector<double> dx, dy, dz, r2, h, rho, c, fb, f, p, m, vx, vy, vz, dt;  // f: GradHFactor, p: pressure
+  std::vector<std::uint32_t> j;  // the neighbours' indices
   // The loop's results per pair.
   std::vector<double> fac, dadt, vsig, limited;  // limited: 1 where the viscosity limiter bit
   std::size_t n = 0;
@@ -69,6 +70,7 @@ struct ForcePairs {
     const std::size_t cap = std::max<std::size_t>(2 * dx.size(), 64);
     for (auto* v : {&dx, &dy, &dz, &r2, &h, &rho, &c, &fb, &f, &p, &m, &vx, &vy, &vz, &dt, &fac, &dadt, &vsig, &limited})
       v->resize(cap);
+    j.resize(cap);
   }
 };
 
@@ -183,22 +185,22 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
           return;
         }
       }
-      // (read before the limiter lists j: every particle it may wake is up to date)
-      const GasThermo tj = thermo(j);
       if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));  // (the limiter's neighbours)
-      if (r2 <= 0.0) return;  // coincident particles have no line of centres
+      if (r2 <= 0.0) {  // coincident particles have no line of centres
+        const std::uint32_t jj32 = static_cast<std::uint32_t>(j);
+        if (on_read) on_read->ensure(&jj32, 1);  // (the limiter lists it)
+        return;
+      }
       b.reserve_more();
       const std::size_t m = b.n++;
+      b.j[m] = static_cast<std::uint32_t>(j);
       b.dx[m] = dx[0];
       b.dy[m] = dx[1];
       b.dz[m] = dx[2];
       b.r2[m] = r2;
       b.h[m] = hj;
       b.rho[m] = g.rho[j];
-      b.c[m] = tj.sound;
-      b.fb[m] = tj.balsara;
       b.f[m] = g.grad_h[j];
-      b.p[m] = tj.pressure;
       b.m[m] = g.mass[j];
       b.vx[m] = g.vel[j][0];
       b.vy[m] = g.vel[j][1];
@@ -206,6 +208,16 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       b.dt[m] = limiter ? dt_gas[j] : 0.0;
     });
 
+    // The fields that may be computed on first read, after one check per
+    // neighbour (every particle the limiter lists, and may wake, is then up
+    // to date).
+    if (on_read) on_read->ensure(b.j.data(), b.n);
+    for (std::size_t m = 0; m < b.n; ++m) {
+      const std::uint32_t j = b.j[m];
+      b.c[m] = g.sound[j];
+      b.fb[m] = g.balsara[j];
+      b.p[m] = g.pressure[j];
+    }
     if (limiter) detail::force_pair_terms<true>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, dt_gas[i]);
     else detail::force_pair_terms<false>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, 0.0);
     const std::size_t np = b.n;

@@ -78,6 +78,24 @@ class ThermoOnRead {
     }
     return t;
   }
+  // Makes the columns of the n particles j[0..n) this epoch's, computing
+  // those that are not (waiting for a thread that is), so that plain reads
+  // of them are safe on every thread: a loop's reads then need no check of
+  // their own.
+  void ensure(const std::uint32_t* j, std::size_t n) const {
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::atomic_ref<std::uint32_t> stamp(stamp_[j[k]]);
+      std::uint32_t seen = stamp.load(std::memory_order_acquire);
+      while (seen != epoch_) {
+        if (seen == kComputing) {
+          seen = stamp.load(std::memory_order_acquire);
+        } else if (stamp.compare_exchange_weak(seen, kComputing, std::memory_order_acquire)) {
+          compute_claimed(j[k], seen);
+          break;
+        }
+      }
+    }
+  }
   // Marks j's columns as computed in this epoch (update_thermodynamics has written them).
   void mark(std::size_t j) const { std::atomic_ref<std::uint32_t>(stamp_[j]).store(epoch_, std::memory_order_release); }
   std::uint32_t epoch() const { return epoch_; }
@@ -88,6 +106,9 @@ class ThermoOnRead {
   const GasState& gas() const { return g_; }
 
  private:
+  // Stores j's values and stamps them (j was claimed from epoch `before`,
+  // which a failure puts back, so that no other thread waits for ever).
+  void compute_claimed(std::size_t j, std::uint32_t before) const;
   void store_values(std::size_t j, const GasThermo& t) const {
     g_.pressure[j] = t.pressure;
     g_.sound[j] = t.sound;

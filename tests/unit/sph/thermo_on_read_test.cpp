@@ -104,6 +104,13 @@ TEST(ThermoOnRead, ReservedEpochsAndBadStatesAreErrors) {
   sc.s.get<double>(field::density)[5] = 0.0;
   const ThermoOnRead read(sc.s, sc.p, 2);
   EXPECT_THROW(read(5), Error);
+  // A failed computation gives the particle back (no thread waits for it).
+  const std::uint32_t five[1] = {5};
+  EXPECT_THROW(read.ensure(five, 1), Error);
+  EXPECT_EQ(sc.s.get<std::uint32_t>(field::thermo_epoch)[5], 0u);
+  const std::uint32_t some[3] = {1, 2, 9};
+  read.ensure(some, 3);
+  for (const std::uint32_t j : some) EXPECT_EQ(sc.s.get<std::uint32_t>(field::thermo_epoch)[j], 2u);
 }
 
 // The force loop and the decoupling read every derived value they use
