@@ -18,6 +18,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +34,7 @@
 #include "mpsph/sph/pair_lists.hpp"
 #include "mpsph/sph/params.hpp"
 #include "mpsph/sph/step_lengths.hpp"
+#include "mpsph/tree/tree.hpp"
 
 namespace mpsph::sph {
 
@@ -124,6 +127,7 @@ void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double m
 }
 }  // namespace detail
 
+inline std::atomic<std::size_t> g_tally_pairs{0}, g_tally_active{0}, g_tally_same{0};
 template <NeighbourFinder Finder, PairExclusion Excl = NoExclusion>
 ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Params& p,
                            std::span<const std::size_t> active, StepLengths dt_gas,
@@ -174,6 +178,14 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       }
       if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));  // (the limiter's neighbours)
       if (r2 <= 0.0) return;  // coincident particles have no line of centres
+      {
+        const auto& tb = tree::g_tally_block;
+        if (!tb.empty()) {
+          g_tally_pairs += 1;
+          if (tb[j] >= 0) g_tally_active += 1;
+          if (tb[j] >= 0 && tb[j] == tb[i]) g_tally_same += 1;
+        }
+      }
       b.reserve_more();
       const std::size_t m = b.n++;
       b.dx[m] = dx[0];
@@ -221,6 +233,8 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
   });
   rep.n_pairs = n_pairs;
   rep.n_limited = n_limited;
+  if (std::getenv("MPSPH_TALLY"))
+    std::fprintf(stderr, "TALLY pairs %zu active-active %zu same-block %zu\n", g_tally_pairs.load(), g_tally_active.load(), g_tally_same.load());
   for (const double e : unbalanced) rep.unbalanced_energy += e;
   return rep;
 }

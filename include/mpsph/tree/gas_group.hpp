@@ -387,12 +387,18 @@ inline std::vector<RunBlock> run_blocks(const Tree& tree, const std::vector<Targ
 // targets with no valid h yet, or alone in their run, use the tree itself.
 // With `threads`, the blocks of runs are shared between the threads
 // (core/threads.hpp): body must then write only what belongs to target k.
+// (tally, uncommitted measurement) block id of each target's store index, -1 otherwise
+inline std::vector<int> g_tally_block;
 template <class Body>
 void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
                    std::span<const std::size_t> targets, bool pairs, bool threads, Body&& body) {
   const TargetRuns tr = target_runs(tree, pos, h, targets);
   const std::vector<TargetRun>& runs = tr.runs;
   const std::vector<RunBlock> blocks = run_blocks(tree, runs, pairs);
+  g_tally_block.assign(pos.size(), -1);
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    for (std::size_t r = blocks[b].begin; r < blocks[b].end; ++r)
+      for (std::size_t m = runs[r].begin; m < runs[r].end; ++m) g_tally_block[targets[tr.seq[m]]] = int(b);
   struct Scratch {
     GasRegion region;
     GasGroup group;
