@@ -60,24 +60,65 @@ inline double pressure_term(double f, double p, double rho) { return f * p / (rh
 struct ForcePairs {
   std::vector<double> dx, dy, dz, r2, h, rho, c, fb, f, p, m, vx, vy, vz, dt;  // f: GradHFactor, p: pressure
   std::vector<std::uint32_t> j;  // the neighbours' indices
-  // The loop's results per pair.
+  std::vector<std::int32_t> part;  // the neighbour's slot in the block when it is a later target of it, else -1
+  // The loop's results per pair; with shares also the pieces of the
+  // partner's share (bracket, viscosity, mean kernel gradient, v.r, r).
   std::vector<double> fac, dadt, vsig, limited;  // limited: 1 where the viscosity limiter bit
-  std::size_t n = 0;
+  std::vector<double> sx, svisc, sdw, svr, sr;
+  // Neighbour order: entry t is the pair's index in the arrays above, or
+  // kFetched + its index among the shares taken from earlier targets.
+  static constexpr std::uint32_t kFetched = 0x80000000u;
+  std::vector<std::uint32_t> ord;
+  std::vector<double> fdx, fdy, fdz, ffac, fdadt, fvsig, flim;
+  std::size_t n = 0, nf = 0, nt = 0;
   void reserve_more() {
-    if (n >= dx.size()) [[unlikely]] grow();
+    if (n >= dx.size() || nf >= dx.size()) [[unlikely]] grow();
   }
   [[gnu::noinline]] void grow() {
     const std::size_t cap = std::max<std::size_t>(2 * dx.size(), 64);
-    for (auto* v : {&dx, &dy, &dz, &r2, &h, &rho, &c, &fb, &f, &p, &m, &vx, &vy, &vz, &dt, &fac, &dadt, &vsig, &limited})
+    for (auto* v : {&dx, &dy, &dz, &r2, &h, &rho, &c, &fb, &f, &p, &m, &vx, &vy, &vz, &dt, &fac, &dadt, &vsig, &limited,
+                    &sx, &svisc, &sdw, &svr, &sr, &fdx, &fdy, &fdz, &ffac, &fdadt, &fvsig, &flim})
       v->resize(cap);
     j.resize(cap);
+    part.resize(cap);
+    ord.resize(2 * cap);
   }
 };
+
+// Pairs of two targets of one block (run by one thread in a fixed order,
+// whatever the thread count): the earlier target evaluates the pair for both
+// and leaves the later one its share, exactly what the later one would
+// compute (every pair term is symmetric in (i, j) bit for bit; its mass and
+// the sign of dx are the only differences). Kept per thread.
+struct BlockShares {
+  static constexpr std::size_t kMax = 64;  // larger blocks evaluate every pair from both sides
+  std::vector<std::int32_t> slot;          // per gas particle: its place in the block, else -1
+  std::vector<std::uint32_t> members;
+  std::vector<double> fac, dadt, vsig, lim;  // [a * kMax + b]: what a left for b (a < b)
+  void begin(std::span<const std::uint32_t> ks, std::span<const std::size_t> active, std::size_t n_gas) {
+    if (slot.size() < n_gas) slot.resize(n_gas, -1);
+    for (const std::uint32_t i : members) slot[i] = -1;
+    members.clear();
+    if (ks.size() < 2 || ks.size() > kMax) return;
+    if (fac.empty())
+      for (auto* v : {&fac, &dadt, &vsig, &lim}) v->resize(kMax * kMax);
+    for (std::size_t a = 0; a < ks.size(); ++a) {
+      const auto i = static_cast<std::uint32_t>(active[ks[a]]);
+      slot[i] = static_cast<std::int32_t>(a);
+      members.push_back(i);
+    }
+  }
+};
+
+inline BlockShares& thread_block_shares() {
+  thread_local BlockShares s;
+  return s;
+}
 
 // The per-pair terms of target i (h, rho, c, m, pressure term, Balsara
 // factor, velocity, step) against every pair of b: the expressions of the
 // pair-by-pair form with each branch a select, vectorised over the pairs.
-template <bool kLimiter>
+template <bool kLimiter, bool kShares>
 void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double mi, double termi, double fbi,
                       const Vec3& vi, double art_visc, double dti) {
   const std::size_t np = b.n;
@@ -101,6 +142,11 @@ void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double m
   double* __restrict bdadt = b.dadt.data();
   double* __restrict bvsig = b.vsig.data();
   double* __restrict blim = b.limited.data();
+  double* __restrict bsx = b.sx.data();
+  double* __restrict bsvisc = b.svisc.data();
+  double* __restrict bsdw = b.sdw.data();
+  double* __restrict bsvr = b.svr.data();
+  double* __restrict bsr = b.sr.data();
 #pragma omp simd
   for (std::size_t m = 0; m < np; ++m) {
     const double r = std::sqrt(br2[m]);
@@ -124,10 +170,18 @@ void force_pair_terms(ForcePairs& b, double hi, double rhoi, double ci, double m
       lim = bites ? 1.0 : 0.0;
     }
     const double termj = pressure_term(bf[m], bp[m], brho[m]);
-    bfac[m] = bm[m] * ((termi * dwi + termj * dwj) + visc * dw_mean) / r;
+    const double bracket = (termi * dwi + termj * dwj) + visc * dw_mean;
+    bfac[m] = bm[m] * bracket / r;
     bdadt[m] = bm[m] * visc * dw_mean * vdotr / r;
     bvsig[m] = vsig;
     blim[m] = lim;
+    if constexpr (kShares) {
+      bsx[m] = bracket;
+      bsvisc[m] = visc;
+      bsdw[m] = dw_mean;
+      bsvr[m] = vdotr;
+      bsr[m] = r;
+    }
   }
 }
 }  // namespace detail
@@ -155,8 +209,14 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
   std::atomic<std::size_t> n_pairs{0}, n_limited{0};
   std::vector<double> unbalanced(Excl::enabled && !dt_gas.empty() ? active.size() : 0);
   if (pairs_out) pairs_out->prepare(active);
-  visit_gas_targets(finder, g, active, true, /*threads=*/true, [&](const auto& near, const std::size_t k) {
+  // (each pair of two targets of one block evaluated once: BlockShares)
+  const auto on_block = [&](std::span<const std::uint32_t> ks) { detail::thread_block_shares().begin(ks, active, g.n); };
+  visit_gas_target_blocks(finder, g, active, true, /*threads=*/true, on_block, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
+    detail::BlockShares& sh = detail::thread_block_shares();
+    const std::int32_t si = sh.members.empty() ? -1 : sh.slot[i];
+    constexpr std::size_t kMax = detail::BlockShares::kMax;
+    constexpr std::uint32_t kFetched = detail::ForcePairs::kFetched;
     const GasThermo ti = thermo(i);
     const double hi = g.hsml[i], rhoi = g.rho[i], ci = ti.sound, mi = g.mass[i];
     const double termi = detail::pressure_term(g.grad_h[i], ti.pressure, rhoi);
@@ -167,7 +227,7 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
     std::size_t pairs = 0, limited = 0;
 
     thread_local detail::ForcePairs b;
-    b.n = 0;
+    b.n = b.nf = b.nt = 0;
     near.for_each_pair_candidate(g.pos[i], hi, [&](auto jj, const Vec3& dx, double r2) {
       const auto j = static_cast<std::size_t>(jj);
       if (j >= g.n || j == i) return;
@@ -192,7 +252,26 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
         return;
       }
       b.reserve_more();
+      std::int32_t part = -1;
+      if (si >= 0) {
+        const std::int32_t sj = sh.slot[j];
+        if (sj >= 0 && sj < si) {  // an earlier target of the block left i its share
+          const std::size_t e = std::size_t(sj) * kMax + std::size_t(si), f = b.nf++;
+          b.fdx[f] = dx[0];
+          b.fdy[f] = dx[1];
+          b.fdz[f] = dx[2];
+          b.ffac[f] = sh.fac[e];
+          b.fdadt[f] = sh.dadt[e];
+          b.fvsig[f] = sh.vsig[e];
+          b.flim[f] = sh.lim[e];
+          b.ord[b.nt++] = kFetched + static_cast<std::uint32_t>(f);
+          return;
+        }
+        if (sj > si) part = sj;
+      }
       const std::size_t m = b.n++;
+      b.ord[b.nt++] = static_cast<std::uint32_t>(m);
+      b.part[m] = part;
       b.j[m] = static_cast<std::uint32_t>(j);
       b.dx[m] = dx[0];
       b.dy[m] = dx[1];
@@ -218,22 +297,39 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       b.fb[m] = g.balsara[j];
       b.p[m] = g.pressure[j];
     }
-    if (limiter) detail::force_pair_terms<true>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, dt_gas[i]);
-    else detail::force_pair_terms<false>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, 0.0);
-    const std::size_t np = b.n;
+    const double dti = limiter ? dt_gas[i] : 0.0;
+    if (limiter && si >= 0) detail::force_pair_terms<true, true>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, dti);
+    else if (limiter) detail::force_pair_terms<true, false>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, dti);
+    else if (si >= 0) detail::force_pair_terms<false, true>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, dti);
+    else detail::force_pair_terms<false, false>(b, hi, rhoi, ci, mi, termi, fbi, vi, p.art_visc, dti);
+    // The shares of the block's later targets: their mass is i's, their
+    // dx the negative of i's.
+    if (si >= 0)
+      for (std::size_t m = 0; m < b.n; ++m) {
+        if (b.part[m] < 0) continue;
+        const std::size_t e = std::size_t(si) * kMax + std::size_t(b.part[m]);
+        sh.fac[e] = mi * b.sx[m] / b.sr[m];
+        sh.dadt[e] = mi * b.svisc[m] * b.sdw[m] * b.svr[m] / b.sr[m];
+        sh.vsig[e] = b.vsig[m];
+        sh.lim[e] = b.limited[m];
+      }
     const double *bdx = b.dx.data(), *bdy = b.dy.data(), *bdz = b.dz.data();
     const double *bfac = b.fac.data(), *bdadt = b.dadt.data(), *bvsig = b.vsig.data(), *blim = b.limited.data();
     // a_i = -sum m_j [...] grad_i W, grad_i W = W' r_ij / r = -W' dx / r;
     // summed in neighbour order.
-    for (std::size_t m = 0; m < np; ++m) {
-      acc[0] += bfac[m] * bdx[m];
-      acc[1] += bfac[m] * bdy[m];
-      acc[2] += bfac[m] * bdz[m];
-      dadt_sum += bdadt[m];
-      vsig_max = std::max(vsig_max, bvsig[m]);
-      limited += blim[m] != 0.0;
+    for (std::size_t t = 0; t < b.nt; ++t) {
+      const std::uint32_t o = b.ord[t];
+      const bool own = o < kFetched;
+      const std::size_t f = own ? 0 : o - kFetched;
+      const double fac = own ? bfac[o] : b.ffac[f];
+      acc[0] += fac * (own ? bdx[o] : b.fdx[f]);
+      acc[1] += fac * (own ? bdy[o] : b.fdy[f]);
+      acc[2] += fac * (own ? bdz[o] : b.fdz[f]);
+      dadt_sum += own ? bdadt[o] : b.fdadt[f];
+      vsig_max = std::max(vsig_max, own ? bvsig[o] : b.fvsig[f]);
+      limited += (own ? blim[o] : b.flim[f]) != 0.0;
     }
-    pairs = np;
+    pairs = b.nt;
 
     g.acc[i] = acc;
     g.dadt[i] = 0.5 * (p.gamma - 1.0) / std::pow(rhoi, p.gamma - 1.0) * dadt_sum;

@@ -12,6 +12,7 @@
 
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "mpsph/core/particles.hpp"
@@ -53,12 +54,33 @@ void visit_targets(const Finder& finder, std::span<const Vec3>, std::span<const 
   for (std::size_t k = 0; k < targets.size(); ++k) body(finder, k);
 }
 
+// visit_targets with on_block(ks) before each unit of targets that one
+// thread visits in a fixed order (here each target alone).
+template <class Finder, class OnBlock, class Body>
+void visit_target_blocks(const Finder& finder, std::span<const Vec3>, std::span<const double>,
+                         std::span<const std::size_t> targets, bool /*pairs*/, bool /*threads*/, OnBlock&& on_block,
+                         Body&& body) {
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const std::uint32_t kk = static_cast<std::uint32_t>(k);
+    on_block(std::span<const std::uint32_t>(&kk, 1));
+    body(finder, k);
+  }
+}
+
 // visit_targets over the gas of g (positions and support radii).
 template <class Finder, class Body>
 void visit_gas_targets(const Finder& finder, const GasState& g, std::span<const std::size_t> targets, bool pairs,
                        bool threads, Body&& body) {
   visit_targets(finder, std::span<const Vec3>(g.pos, g.n), std::span<const double>(g.hsml, g.n), targets, pairs,
                 threads, body);
+}
+
+// visit_target_blocks over the gas of g.
+template <class Finder, class OnBlock, class Body>
+void visit_gas_target_blocks(const Finder& finder, const GasState& g, std::span<const std::size_t> targets,
+                             bool pairs, bool threads, OnBlock&& on_block, Body&& body) {
+  visit_target_blocks(finder, std::span<const Vec3>(g.pos, g.n), std::span<const double>(g.hsml, g.n), targets,
+                      pairs, threads, on_block, body);
 }
 
 struct NoExclusion {

@@ -387,9 +387,12 @@ inline std::vector<RunBlock> run_blocks(const Tree& tree, const std::vector<Targ
 // targets with no valid h yet, or alone in their run, use the tree itself.
 // With `threads`, the blocks of runs are shared between the threads
 // (core/threads.hpp): body must then write only what belongs to target k.
-template <class Body>
-void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
-                   std::span<const std::size_t> targets, bool pairs, bool threads, Body&& body) {
+// on_block(ks): before the bodies of each block, on the thread that runs
+// them, with the block's k in the order its bodies run.
+template <class Body, class OnBlock>
+void visit_target_blocks(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
+                         std::span<const std::size_t> targets, bool pairs, bool threads, OnBlock&& on_block,
+                         Body&& body) {
   const TargetRuns tr = target_runs(tree, pos, h, targets);
   const std::vector<TargetRun>& runs = tr.runs;
   const std::vector<RunBlock> blocks = run_blocks(tree, runs, pairs);
@@ -405,6 +408,8 @@ void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const 
     } else {
       s.group.use_region(nullptr);
     }
+    const std::size_t first = runs[blk.begin].begin;
+    on_block(std::span<const std::uint32_t>(tr.seq.data() + first, runs[blk.end - 1].end - first));
     for (std::size_t r = blk.begin; r < blk.end; ++r) {
       const TargetRun& run = runs[r];
       if (run.end - run.begin == 1) {
@@ -423,6 +428,12 @@ void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const 
   }
   Scratch s = make();
   for (std::size_t b = 0; b < blocks.size(); ++b) visit(s, b);
+}
+
+template <class Body>
+void visit_targets(const Tree& tree, std::span<const Vec3> pos, std::span<const double> h,
+                   std::span<const std::size_t> targets, bool pairs, bool threads, Body&& body) {
+  visit_target_blocks(tree, pos, h, targets, pairs, threads, [](std::span<const std::uint32_t>) {}, body);
 }
 
 }  // namespace mpsph::tree
