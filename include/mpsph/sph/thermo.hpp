@@ -55,8 +55,9 @@ void update_thermodynamics(ParticleStore& store, const Params& p, std::span<cons
 // and nothing changes before its first read (the loops' targets are brought
 // up to date before any thread changes them), so the values are those the
 // drift would have computed for every particle. Reads may come from several
-// threads: the first to claim the particle stores the values, the others use
-// their own copy of the same values.
+// threads: the first to claim the particle stores the values; operator()
+// gives the others their own copy of the same values, ensure() makes them
+// wait for the stored ones.
 class ThermoOnRead {
  public:
   static constexpr std::uint32_t kComputing = 0xffffffffu;  // a thread is storing the values
