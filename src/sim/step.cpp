@@ -238,10 +238,11 @@ void Simulation::new_thermo_epoch() {
   thermo_epoch_ = 1;
 }
 
+// (Only choose_thermo_mode, after a one-rank drift with hydrodynamics, sets
+// thermo_on_read_now_: the start-up's own updates compute every particle's
+// values, while its first density pass has no entropy yet.)
 const sph::ThermoOnRead* Simulation::thermo_on_read() {
-  // (start-up: every gas particle is active and computed by the start-up's
-  // own updates, while its first density pass has no entropy yet)
-  if (distributed_ || !hydro_on_ || !thermo_on_read_now_ || (steps_ == 0 && ti_now_ == 0)) return nullptr;
+  if (!thermo_on_read_now_) return nullptr;
   if (!thermo_on_read_ || !thermo_on_read_->binds(store_)) thermo_on_read_.emplace(store_, sph_, thermo_epoch_);
   else thermo_on_read_->set_epoch(thermo_epoch_);
   return &*thermo_on_read_;

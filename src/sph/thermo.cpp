@@ -34,11 +34,7 @@ void update_thermodynamics(ParticleStore& store, const Params& p, std::span<cons
                            const ThermoOnRead* on_read) {
   const GasState g = on_read ? on_read->gas() : bind_gas(store);  // (one binding per call is not free)
   for (const std::size_t i : gas) {
-    const GasThermo t = thermodynamics_of(g, p, i);
-    g.pressure[i] = t.pressure;
-    g.sound[i] = t.sound;
-    g.u[i] = t.u;
-    g.balsara[i] = t.balsara;
+    store_thermodynamics(g, i, thermodynamics_of(g, p, i));
     if (on_read) on_read->mark(i);
   }
 }
@@ -51,7 +47,7 @@ ThermoOnRead::ThermoOnRead(ParticleStore& store, const Params& p, std::uint32_t 
 void ThermoOnRead::compute_claimed(std::size_t j, std::uint32_t before) const {
   const std::atomic_ref<std::uint32_t> stamp(stamp_[j]);
   try {
-    store_values(j, thermodynamics_of(g_, p_, j));
+    store_thermodynamics(g_, j, thermodynamics_of(g_, p_, j));
   } catch (...) {
     stamp.store(before, std::memory_order_release);
     throw;

@@ -138,9 +138,6 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
                            const Excl& excl = {}, PairLists* pairs_out = nullptr,
                            const ThermoOnRead* on_read = nullptr) {
   const GasState g = bind_gas(store);
-  const auto thermo = [&](std::size_t j) {
-    return on_read ? (*on_read)(j) : GasThermo{g.pressure[j], g.sound[j], g.u[j], g.balsara[j]};
-  };
   const bool limiter = p.viscosity_limiter && !dt_gas.empty();
   if (!dt_gas.empty() && dt_gas.size() != g.n)
     throw Error("SPH forces: step-length array has " + std::to_string(dt_gas.size()) + " entries for " +
@@ -157,10 +154,10 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
   if (pairs_out) pairs_out->prepare(active);
   visit_gas_targets(finder, g, active, true, /*threads=*/true, [&](const auto& near, const std::size_t k) {
     const std::size_t i = active[k];
-    const GasThermo ti = thermo(i);
-    const double hi = g.hsml[i], rhoi = g.rho[i], ci = ti.sound, mi = g.mass[i];
-    const double termi = detail::pressure_term(g.grad_h[i], ti.pressure, rhoi);
-    const double fbi = ti.balsara;
+    if (on_read) on_read->ensure(i);
+    const double hi = g.hsml[i], rhoi = g.rho[i], ci = g.sound[i], mi = g.mass[i];
+    const double termi = detail::pressure_term(g.grad_h[i], g.pressure[i], rhoi);
+    const double fbi = g.balsara[i];
     const Vec3& vi = g.vel[i];
     Vec3 acc{0.0, 0.0, 0.0};
     double dadt_sum = 0.0, vsig_max = 0.0, unbalanced_sum = 0.0;
@@ -187,8 +184,7 @@ ForceReport compute_forces(ParticleStore& store, const Finder& finder, const Par
       }
       if (pairs_out) pairs_out->of(k).push_back(static_cast<std::uint32_t>(j));  // (the limiter's neighbours)
       if (r2 <= 0.0) {  // coincident particles have no line of centres
-        const std::uint32_t jj32 = static_cast<std::uint32_t>(j);
-        if (on_read) on_read->ensure(&jj32, 1);  // (the limiter lists it)
+        if (on_read) on_read->ensure(j);  // (the limiter lists it)
         return;
       }
       b.reserve_more();

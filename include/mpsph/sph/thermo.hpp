@@ -39,6 +39,14 @@ GasThermo thermodynamics_of(const GasState& g, const Params& p, std::size_t i);
 
 class ThermoOnRead;
 
+// t into gas particle i's Pressure, SoundSpeed, InternalEnergy and BalsaraFactor.
+inline void store_thermodynamics(const GasState& g, std::size_t i, const GasThermo& t) {
+  g.pressure[i] = t.pressure;
+  g.sound[i] = t.sound;
+  g.u[i] = t.u;
+  g.balsara[i] = t.balsara;
+}
+
 // For each listed gas particle: P, c, u and the Balsara factor
 // (thermodynamics_of) into its columns; with `on_read` (which must bind
 // `store`), also marked as computed in its current epoch.
@@ -74,7 +82,7 @@ class ThermoOnRead {
     if (seen == epoch_) return {g_.pressure[j], g_.sound[j], g_.u[j], g_.balsara[j]};
     const GasThermo t = thermodynamics_of(g_, p_, j);
     if (seen != kComputing && stamp.compare_exchange_strong(seen, kComputing, std::memory_order_acquire)) {
-      store_values(j, t);
+      store_thermodynamics(g_, j, t);
       stamp.store(epoch_, std::memory_order_release);
     }
     return t;
@@ -83,19 +91,20 @@ class ThermoOnRead {
   // those that are not (waiting for a thread that is), so that plain reads
   // of them are safe on every thread: a loop's reads then need no check of
   // their own.
-  void ensure(const std::uint32_t* j, std::size_t n) const {
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::atomic_ref<std::uint32_t> stamp(stamp_[j[k]]);
-      std::uint32_t seen = stamp.load(std::memory_order_acquire);
-      while (seen != epoch_) {
-        if (seen == kComputing) {
-          seen = stamp.load(std::memory_order_acquire);
-        } else if (stamp.compare_exchange_weak(seen, kComputing, std::memory_order_acquire)) {
-          compute_claimed(j[k], seen);
-          break;
-        }
+  void ensure(std::size_t j) const {
+    const std::atomic_ref<std::uint32_t> stamp(stamp_[j]);
+    std::uint32_t seen = stamp.load(std::memory_order_acquire);
+    while (seen != epoch_) {
+      if (seen == kComputing) {
+        seen = stamp.load(std::memory_order_acquire);
+      } else if (stamp.compare_exchange_weak(seen, kComputing, std::memory_order_acquire)) {
+        compute_claimed(j, seen);
+        return;
       }
     }
+  }
+  void ensure(const std::uint32_t* j, std::size_t n) const {
+    for (std::size_t k = 0; k < n; ++k) ensure(j[k]);
   }
   // Marks j's columns as computed in this epoch (update_thermodynamics has written them).
   void mark(std::size_t j) const { std::atomic_ref<std::uint32_t>(stamp_[j]).store(epoch_, std::memory_order_release); }
@@ -110,12 +119,6 @@ class ThermoOnRead {
   // Stores j's values and stamps them (j was claimed from epoch `before`,
   // which a failure puts back, so that no other thread waits for ever).
   void compute_claimed(std::size_t j, std::uint32_t before) const;
-  void store_values(std::size_t j, const GasThermo& t) const {
-    g_.pressure[j] = t.pressure;
-    g_.sound[j] = t.sound;
-    g_.u[j] = t.u;
-    g_.balsara[j] = t.balsara;
-  }
   GasState g_;
   Params p_;
   std::uint32_t* stamp_;
