@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <limits>
 #include <string>
 
 #include "mpsph/core/error.hpp"
+#include "mpsph/domain/collectives.hpp"
 
 namespace mpsph::domain {
 
@@ -18,24 +18,6 @@ bool add_if(ParticleStore& s, const ColumnBase& c) {
   if (c.type() != typeid(T)) return false;
   s.add<T>(c.name(), c.family());
   return true;
-}
-
-int as_count(std::size_t n, const char* what) {
-  if (n > std::size_t(std::numeric_limits<int>::max()))
-    throw Error(std::string("particle exchange: ") + what + " of " + std::to_string(n) +
-                " exceeds the MPI count range; use more ranks");
-  return int(n);
-}
-
-std::vector<int> displacements(const std::vector<int>& counts) {
-  std::vector<int> d(counts.size(), 0);
-  long long run = 0;
-  for (std::size_t r = 0; r < counts.size(); ++r) {
-    d[r] = as_count(std::size_t(run), "buffer");
-    run += counts[r];
-  }
-  as_count(std::size_t(run), "buffer");
-  return d;
 }
 
 // Records and types of the listed particles, back to back.
@@ -52,6 +34,12 @@ void pack_list(const ParticleStore& s, std::span<const std::size_t> which, std::
     s.pack(i, out);
     out += s.packed_size(types[k]);
   }
+}
+
+std::vector<int> type_list(const std::vector<std::byte>& bytes) {
+  std::vector<int> t(bytes.size());
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = int(std::to_integer<std::uint8_t>(bytes[k]));
+  return t;
 }
 
 }  // namespace
@@ -96,87 +84,39 @@ ExchangeStats exchange_particles(ParticleStore& store, std::span<const int> dest
     if (dest[i] < 0 || dest[i] >= P) throw Error("particle exchange: invalid destination rank " + std::to_string(dest[i]));
     if (dest[i] != me) leaving[std::size_t(dest[i])].push_back(i);
   }
-  std::vector<std::size_t> order, gone;
-  std::vector<int> n_send(nP, 0), b_send(nP, 0);
+  std::vector<std::size_t> order;
+  std::vector<std::uint64_t> n_send(nP, 0), b_send(nP, 0);
   for (int r = 0; r < P; ++r) {
-    n_send[std::size_t(r)] = as_count(leaving[std::size_t(r)].size(), "particle count");
-    std::size_t b = 0;
-    for (std::size_t i : leaving[std::size_t(r)]) b += store.packed_size(store.type()[i]);
-    b_send[std::size_t(r)] = as_count(b, "message");
+    n_send[std::size_t(r)] = leaving[std::size_t(r)].size();
+    for (std::size_t i : leaving[std::size_t(r)]) b_send[std::size_t(r)] += store.packed_size(store.type()[i]);
     order.insert(order.end(), leaving[std::size_t(r)].begin(), leaving[std::size_t(r)].end());
   }
   std::vector<std::byte> sbuf;
   std::vector<std::uint8_t> stypes;
   pack_list(store, order, sbuf, stypes);
-
-  std::vector<int> n_recv(nP), b_recv(nP);
-  MPI_Alltoall(n_send.data(), 1, MPI_INT, n_recv.data(), 1, MPI_INT, comm.raw());
-  MPI_Alltoall(b_send.data(), 1, MPI_INT, b_recv.data(), 1, MPI_INT, comm.raw());
-  const auto nd_s = displacements(n_send), nd_r = displacements(n_recv);
-  const auto bd_s = displacements(b_send), bd_r = displacements(b_recv);
-  std::size_t nr = 0, br = 0;
-  for (int r = 0; r < P; ++r) {
-    nr += std::size_t(n_recv[std::size_t(r)]);
-    br += std::size_t(b_recv[std::size_t(r)]);
-  }
-  std::vector<std::uint8_t> rtypes(nr);
-  std::vector<std::byte> rbuf(br);
-  MPI_Alltoallv(stypes.data(), n_send.data(), nd_s.data(), MPI_UINT8_T, rtypes.data(), n_recv.data(), nd_r.data(),
-                MPI_UINT8_T, comm.raw());
-  MPI_Alltoallv(sbuf.data(), b_send.data(), bd_s.data(), MPI_BYTE, rbuf.data(), b_recv.data(), bd_r.data(), MPI_BYTE,
-                comm.raw());
+  const auto rtypes = exchange_bytes(std::as_bytes(std::span(stypes)), n_send, comm);
+  const auto rbuf = exchange_bytes(sbuf, b_send, comm);
 
   std::sort(order.begin(), order.end());
   if (!order.empty()) store.remove(order);  // (remove re-gathers every column)
-  const std::vector<int> types(rtypes.begin(), rtypes.end());
+  const std::vector<int> types = type_list(rtypes);
   if (!types.empty()) store.append_packed(types, rbuf.data());
   st.sent = order.size();
-  st.received = nr;
+  st.received = types.size();
   return st;
 }
 
 void collect_particles(const ParticleStore& local, ParticleStore& out, const Comm& comm, bool all_ranks) {
-  const int P = comm.size();
-  const std::size_t nP = std::size_t(P);
   std::vector<std::size_t> all(local.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   std::vector<std::byte> sbuf;
   std::vector<std::uint8_t> stypes;
   pack_list(local, all, sbuf, stypes);
-  const int n = as_count(all.size(), "particle count"), b = as_count(sbuf.size(), "message");
-  std::vector<int> n_all(nP), b_all(nP);
-  if (all_ranks) {
-    MPI_Allgather(&n, 1, MPI_INT, n_all.data(), 1, MPI_INT, comm.raw());
-    MPI_Allgather(&b, 1, MPI_INT, b_all.data(), 1, MPI_INT, comm.raw());
-  } else {
-    MPI_Gather(&n, 1, MPI_INT, n_all.data(), 1, MPI_INT, 0, comm.raw());
-    MPI_Gather(&b, 1, MPI_INT, b_all.data(), 1, MPI_INT, 0, comm.raw());
-  }
-  const bool receive = all_ranks || comm.root();
+  const auto rtypes = gather_bytes(std::as_bytes(std::span(stypes)), comm, all_ranks);
+  const auto rbuf = gather_bytes(sbuf, comm, all_ranks);
   out = empty_like(local);
-  std::vector<int> nd(nP, 0), bd(nP, 0);
-  std::size_t nt = 0, bt = 0;
-  if (receive) {
-    nd = displacements(n_all);
-    bd = displacements(b_all);
-    for (int r = 0; r < P; ++r) {
-      nt += std::size_t(n_all[std::size_t(r)]);
-      bt += std::size_t(b_all[std::size_t(r)]);
-    }
-  }
-  std::vector<std::uint8_t> rtypes(nt);
-  std::vector<std::byte> rbuf(bt);
-  if (all_ranks) {
-    MPI_Allgatherv(stypes.data(), n, MPI_UINT8_T, rtypes.data(), n_all.data(), nd.data(), MPI_UINT8_T, comm.raw());
-    MPI_Allgatherv(sbuf.data(), b, MPI_BYTE, rbuf.data(), b_all.data(), bd.data(), MPI_BYTE, comm.raw());
-  } else {
-    MPI_Gatherv(stypes.data(), n, MPI_UINT8_T, rtypes.data(), n_all.data(), nd.data(), MPI_UINT8_T, 0, comm.raw());
-    MPI_Gatherv(sbuf.data(), b, MPI_BYTE, rbuf.data(), b_all.data(), bd.data(), MPI_BYTE, 0, comm.raw());
-  }
-  if (receive && nt > 0) {
-    const std::vector<int> types(rtypes.begin(), rtypes.end());
-    out.append_packed(types, rbuf.data());
-  }
+  const std::vector<int> types = type_list(rtypes);
+  if (!types.empty()) out.append_packed(types, rbuf.data());
 }
 
 }  // namespace mpsph::domain

@@ -2,9 +2,10 @@
 
 #include <mpi.h>
 
-#include <limits>
+#include <cstring>
 
 #include "mpsph/core/error.hpp"
+#include "mpsph/domain/collectives.hpp"
 #include "mpsph/domain/exchange.hpp"
 
 namespace mpsph::domain {
@@ -54,8 +55,6 @@ std::optional<std::size_t> Replica::local_index(std::size_t w) const {
 void Replica::share(const ParticleStore& src, std::span<const std::size_t> which, std::span<const std::size_t> where,
                     ParticleStore& world, const Comm& comm) const {
   if (which.size() != where.size()) throw Error("replica share: index lists differ in length");
-  const int P = comm.size();
-  const std::size_t nP = std::size_t(P);
   std::size_t bytes = 0;
   for (std::size_t i : which) bytes += src.packed_size(src.type()[i]);
   std::vector<std::byte> sbuf(bytes);
@@ -65,24 +64,10 @@ void Replica::share(const ParticleStore& src, std::span<const std::size_t> which
     out += src.packed_size(src.type()[i]);
   }
   const std::vector<std::uint64_t> sidx(where.begin(), where.end());
-  if (bytes > std::size_t(std::numeric_limits<int>::max()) || which.size() > std::size_t(std::numeric_limits<int>::max()))
-    throw Error("replica share: message exceeds the MPI count range");
-  const int n = int(which.size()), b = int(bytes);
-  std::vector<int> n_all(nP), b_all(nP), nd(nP), bd(nP);
-  MPI_Allgather(&n, 1, MPI_INT, n_all.data(), 1, MPI_INT, comm.raw());
-  MPI_Allgather(&b, 1, MPI_INT, b_all.data(), 1, MPI_INT, comm.raw());
-  long long nt = 0, bt = 0;
-  for (int r = 0; r < P; ++r) {
-    nd[std::size_t(r)] = int(nt);
-    bd[std::size_t(r)] = int(bt);
-    nt += n_all[std::size_t(r)];
-    bt += b_all[std::size_t(r)];
-  }
-  if (bt > std::numeric_limits<int>::max()) throw Error("replica share: message exceeds the MPI count range");
-  std::vector<std::uint64_t> ridx(static_cast<std::size_t>(nt));
-  std::vector<std::byte> rbuf(static_cast<std::size_t>(bt));
-  MPI_Allgatherv(sidx.data(), n, MPI_UINT64_T, ridx.data(), n_all.data(), nd.data(), MPI_UINT64_T, comm.raw());
-  MPI_Allgatherv(sbuf.data(), b, MPI_BYTE, rbuf.data(), b_all.data(), bd.data(), MPI_BYTE, comm.raw());
+  const auto ridx_bytes = gather_bytes(std::as_bytes(std::span(sidx)), comm, true);
+  const auto rbuf = gather_bytes(sbuf, comm, true);
+  std::vector<std::uint64_t> ridx(ridx_bytes.size() / sizeof(std::uint64_t));
+  if (!ridx.empty()) std::memcpy(ridx.data(), ridx_bytes.data(), ridx_bytes.size());
   const std::byte* in = rbuf.data();
   for (std::uint64_t w : ridx) {
     if (w >= world.size()) throw Error("replica share: world index out of range");

@@ -16,9 +16,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mpi.h>
+#include <cstring>
 
 #include "mpsph/core/error.hpp"
+#include "mpsph/domain/collectives.hpp"
 #include "mpsph/sim/hydro_calls.hpp"
 #include "mpsph/sim/simulation.hpp"
 #include "mpsph/sph/kernel.hpp"
@@ -33,13 +34,9 @@ template <class T, class Key>
 std::vector<T> gather_all(std::vector<T> mine, const Comm& comm, Key key) {
   static_assert(std::is_trivially_copyable_v<T>);
   if (comm.size() > 1) {
-    const int bytes = int(mine.size() * sizeof(T));
-    std::vector<int> count(std::size_t(comm.size())), offset(std::size_t(comm.size()), 0);
-    MPI_Allgather(&bytes, 1, MPI_INT, count.data(), 1, MPI_INT, comm.raw());
-    for (std::size_t r = 1; r < count.size(); ++r) offset[r] = offset[r - 1] + count[r - 1];
-    std::vector<T> all(std::size_t(offset.back() + count.back()) / sizeof(T));
-    MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, all.data(), count.data(), offset.data(), MPI_BYTE, comm.raw());
-    mine = std::move(all);
+    const auto all = domain::gather_bytes(std::as_bytes(std::span(mine)), comm, true);
+    mine.resize(all.size() / sizeof(T));
+    if (!mine.empty()) std::memcpy(mine.data(), all.data(), all.size());
   }
   std::sort(mine.begin(), mine.end(), [&](const T& a, const T& b) { return key(a) < key(b); });
   return mine;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "mpsph/core/comm.hpp"
+#include "mpsph/domain/collectives.hpp"
 #include "mpsph/domain/decomposition.hpp"
 #include "mpsph/domain/exchange.hpp"
 #include "mpsph/domain/replica.hpp"
@@ -145,6 +146,56 @@ TEST(DomainMpi, ReplicaHoldsEveryRankAndSharesChanges) {
   for (std::size_t w = 0; w < world.n_gas(); ++w) ASSERT_EQ(world.get<double>("Density")[w], -double(world.id()[w]));
   rep.pull(world, gas, s);
   for (std::size_t i = 0; i < s.n_gas(); ++i) ASSERT_EQ(s.get<double>("Density")[i], -double(s.id()[i]));
+}
+
+namespace {
+// Bytes that name their source rank, destination and position.
+std::vector<std::byte> pattern(int from, int to, std::uint64_t n) {
+  std::vector<std::byte> v(n);
+  for (std::uint64_t k = 0; k < n; ++k) v[k] = std::byte((from * 31 + to * 7 + k) & 0xff);
+  return v;
+}
+}  // namespace
+
+// The chunked path (pieces of 7 bytes here, 2^30 in a run) must deliver what
+// the native MPI-3 collectives deliver, with empty blocks among the others.
+TEST(DomainMpi, ChunkedCollectivesDeliverWhatTheNativeOnesDo) {
+  Comm comm;
+  const int P = comm.size(), me = comm.rank();
+  const std::uint64_t mine_n = me == 1 ? 0 : 40 + 13 * std::uint64_t(me);
+  const auto mine = pattern(me, -1, mine_n);
+  for (bool all : {true, false}) {
+    domain::Blocks bn, bc;
+    const auto native = domain::gather_bytes(mine, comm, all, &bn);
+    const auto chunked = domain::gather_bytes(mine, comm, all, &bc, 7);
+    EXPECT_EQ(native, chunked);
+    EXPECT_EQ(bn.count, bc.count);
+    if (all || comm.root()) {
+      ASSERT_EQ(native.size(), bn.total);
+      for (int r = 0; r < P; ++r) {
+        const auto want = pattern(r, -1, bn.count[std::size_t(r)]);
+        ASSERT_TRUE(std::equal(want.begin(), want.end(), native.begin() + std::ptrdiff_t(bn.offset[std::size_t(r)])));
+      }
+    } else {
+      EXPECT_TRUE(native.empty());
+    }
+  }
+  std::vector<std::uint64_t> count(static_cast<std::size_t>(P), 0);
+  std::vector<std::byte> send;
+  for (int r = 0; r < P; ++r) {
+    count[std::size_t(r)] = (r + me) % 3 == 0 ? 0 : 5 + 9 * std::uint64_t(r + 2 * me);
+    const auto b = pattern(me, r, count[std::size_t(r)]);
+    send.insert(send.end(), b.begin(), b.end());
+  }
+  domain::Blocks rn, rc;
+  const auto native = domain::exchange_bytes(send, count, comm, &rn);
+  const auto chunked = domain::exchange_bytes(send, count, comm, &rc, 7);
+  EXPECT_EQ(native, chunked);
+  for (int r = 0; r < P; ++r) {
+    const auto want = pattern(r, me, (r + me) % 3 == 0 ? 0 : 5 + 9 * std::uint64_t(me + 2 * r));
+    ASSERT_EQ(rn.count[std::size_t(r)], want.size());
+    ASSERT_TRUE(std::equal(want.begin(), want.end(), native.begin() + std::ptrdiff_t(rn.offset[std::size_t(r)])));
+  }
 }
 
 int main(int argc, char** argv) {
