@@ -191,8 +191,9 @@ void write_header(hid_t file, const ParticleStore& store, const SnapshotInfo& in
   std::vector<std::uint32_t> lo(6), hi(6);
   for (int t = 0; t < kNumTypes; ++t) {
     n[t] = store.count(t);
-    lo[t] = std::uint32_t(n[t] & 0xffffffffu);
-    hi[t] = std::uint32_t(n[t] >> 32);
+    const std::uint64_t all = info.total ? (*info.total)[std::size_t(t)] : n[t];
+    lo[t] = std::uint32_t(all & 0xffffffffu);
+    hi[t] = std::uint32_t(all >> 32);
   }
   h5::attr(hdr.id(), "NumPart_ThisFile", n);
   h5::attr(hdr.id(), "NumPart_Total", lo);
@@ -205,7 +206,7 @@ void write_header(hid_t file, const ParticleStore& store, const SnapshotInfo& in
   h5::attr(hdr.id(), "Time_GYR", time_gyr(info));
   h5::attr(hdr.id(), "Redshift", 0.0);
   h5::attr(hdr.id(), "BoxSize", info.box_size / h);
-  h5::attr(hdr.id(), "NumFilesPerSnapshot", std::int32_t{1});
+  h5::attr(hdr.id(), "NumFilesPerSnapshot", std::int32_t(info.num_files));
   h5::attr(hdr.id(), "Omega0", 0.0);
   h5::attr(hdr.id(), "OmegaLambda", 0.0);
   h5::attr(hdr.id(), "OmegaBaryon", 0.0);

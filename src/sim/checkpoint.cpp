@@ -35,7 +35,7 @@ namespace {
 const std::set<std::string> kMayChangeOnResume = {
     "TimeMax",          "MaxSteps",           "TimeLimitCPU",      "CpuTimeBetRestartFile", "ResubmitOn",
     "ResubmitCommand",  "ProgressEvery",      "TimeBetSnapshot",   "TimeOfFirstSnapshot",   "OutputListOn",
-    "OutputListFilename", "TimeBetStatistics", "SnapshotFileBase",
+    "OutputListFilename", "TimeBetStatistics", "SnapshotFileBase", "NumFilesPerSnapshot",
 };
 
 std::string parameter_text(const ParameterSet& p) {

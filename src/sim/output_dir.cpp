@@ -30,8 +30,10 @@ std::pair<std::string, long> split_temp(const std::string& name) {
   return {name.substr(0, k), std::stol(name.substr(k + 5))};
 }
 
-// "<base>_NNN.hdf5" or "crash_stepN[_rankR].hdf5", optionally ".bak".
+// "<base>_NNN.hdf5" or "crash_stepN[_rankR].hdf5", optionally ".bak", or
+// the folder "snapdir_NNN" of a multi-file snapshot.
 bool is_snapshot_name(std::string_view n, const std::string& base) {
+  if (starts_with(n, "snapdir_")) return all_digits(n.substr(8));
   if (n.size() > 4 && n.substr(n.size() - 4) == ".bak") n.remove_suffix(4);
   if (n.size() <= 5 || n.substr(n.size() - 5) != ".hdf5") return false;
   n.remove_suffix(5);

@@ -193,8 +193,17 @@ void Simulation::write_snapshot(const std::string& label) {
     for (std::size_t i = 0; i < g.n; ++i) g.u[i] = sph::u_from_entropy(g.entropy[i], g.rho[i], sph_.gamma);
   }
   for (const auto& m : modules_) m->prepare_output(store_);
-  char name[64];
-  std::snprintf(name, sizeof name, "%s_%03d.hdf5", params_.get_string("SnapshotFileBase").c_str(), snapshot_number_);
+  const std::string base = params_.get_string("SnapshotFileBase");
+  char name[512];
+  std::snprintf(name, sizeof name, "%s_%03d.hdf5", base.c_str(), snapshot_number_);
+  const bool pieces = files_per_snapshot_ > 1 && label != "crash";
+  // A piece holds the particles of whole ranks: rank r writes into file
+  // r k / P, and the lowest rank of each file's group writes it.
+  const int piece = comm_.rank() * files_per_snapshot_ / comm_.size();
+  if (pieces) {
+    std::snprintf(name, sizeof name, "snapdir_%03d/%s_%03d.%d.hdf5", snapshot_number_, base.c_str(),
+                  snapshot_number_, piece);
+  }
   const std::filesystem::path path = label == "crash" ? out_dir_ / crash_name() : out_dir_ / name;
   io::SnapshotInfo info;
   info.time = time();
@@ -222,7 +231,26 @@ void Simulation::write_snapshot(const std::string& label) {
     check_snapshot_values(info.module_fields, path.string());
     last_snapshot_time_ = time();
   }
-  if (!distributed_) {
+  if (pieces) {
+    std::vector<std::uint64_t> total(kNumTypes);
+    for (int t = 0; t < kNumTypes; ++t) total[std::size_t(t)] = store_.count(t);
+    comm_.sum_in_place(total);
+    info.num_files = files_per_snapshot_;
+    info.total.emplace();
+    std::copy(total.begin(), total.end(), info.total->begin());
+    MPI_Comm group_raw;
+    MPI_Comm_split(comm_.raw(), piece, comm_.rank(), &group_raw);
+    const Comm group(group_raw);
+    if (group.size() == 1) {
+      io::write_snapshot(path, store_, info);
+    } else {
+      ParticleStore mine;
+      domain::collect_particles(store_, mine, group, false);
+      if (group.root()) io::write_snapshot(path, mine, info);
+    }
+    MPI_Comm_free(&group_raw);
+    comm_.barrier();  // every piece is in place before anyone reports the snapshot
+  } else if (!distributed_) {
     if (comm_.root()) io::write_snapshot(path, store_, info);
   } else if (label == "crash") {
     // Only the failing rank gets here: no collective, its own particles only.
@@ -234,7 +262,12 @@ void Simulation::write_snapshot(const std::string& label) {
   }
   if (label != "crash") {
     ++snapshot_number_;
-    log::info("snapshot " + path.string() + " at t = " + fmt("%.6g", time()));
+    std::string what = path.string();
+    if (pieces) {
+      std::snprintf(name, sizeof name, "%s_%03d.*.hdf5", base.c_str(), snapshot_number_ - 1);
+      what = (path.parent_path() / name).string() + " (" + std::to_string(files_per_snapshot_) + " files)";
+    }
+    log::info("snapshot " + what + " at t = " + fmt("%.6g", time()));
   }
 }
 

@@ -19,7 +19,7 @@ void declare_simulation_parameters(ParameterRegistry& r) {
   r.add(text("InitCondFile", P::Path, std::nullopt, "initial conditions (HDF5, or GADGET-2 binary format 1)", "files"));
   r.add(text("OutputDir", P::Path, std::nullopt, "folder for snapshots and logs (created if missing; one holding another run's outputs is refused unless mpsph run --overwrite, docs/running.md)", "files"));
   r.add(text("SnapshotFileBase", P::String, std::string("snapshot"), "snapshot file name prefix (no '.')", "files"));
-  r.add(integer("NumFilesPerSnapshot", "1", 1, 1, "files per snapshot (only 1 until multi-file output exists)", "files"));
+  r.add(integer("NumFilesPerSnapshot", "1", 1, 1e6, "files per snapshot; k > 1 writes OutputDir/snapdir_NNN/<base>_NNN.<i>.hdf5 (i < k), each file the particles of whole ranks, so k may not exceed the rank count", "files"));
   r.add(flag("OutputListOn", "0", "take snapshot times from OutputListFilename instead of a fixed interval", "files"));
   r.add(text("OutputListFilename", P::Path, std::string(""), "file with one output time per line", "files"));
   r.add(dbl("TimeOfFirstSnapshot", std::string("0"), 0, kInf, "code time", "time of the first snapshot", "files"));

@@ -153,6 +153,11 @@ void Simulation::read_parameters() {
   if (base.find('.') != std::string::npos || base.find('/') != std::string::npos || base.empty())
     throw Error(src + ": SnapshotFileBase: '" + base + "' must be a plain name without '.' or '/'");
   out_dir_ = p.get_string("OutputDir");
+  files_per_snapshot_ = int(p.get_int("NumFilesPerSnapshot"));
+  if (files_per_snapshot_ > comm_.size())
+    throw Error(p.where("NumFilesPerSnapshot") + ": " + std::to_string(files_per_snapshot_) + " files need at least " +
+                std::to_string(files_per_snapshot_) + " ranks, and this run has " + std::to_string(comm_.size()) +
+                " (a file holds the particles of one or more whole ranks)");
 
   const double t0 = p.get_double("TimeBegin"), t1 = p.get_double("TimeMax");
   if (!(t1 > t0)) throw Error(src + ": TimeMax: must be larger than TimeBegin (" + std::to_string(t0) + ")");

@@ -156,6 +156,57 @@ case $case_name in
     "$tool" core outq1/snapshot_001.hdf5 outq4/snapshot_000.hdf5
     ;;
 
+  multi_file_snapshots)
+    # NumFilesPerSnapshot k > 1 (issue 17 item 3): snapdir_NNN/<base>_NNN.<i>.hdf5, each file the
+    # particles of whole ranks, never all of them; the pieces read back (C++ reader, yt, pynbody,
+    # no helper) as the single-file snapshot of the same run; k above the rank count is refused.
+    make_ic collapse ic.hdf5
+    mapfile -t extra < <(lines_of collapse)
+    param p1f ic.hdf5 out1f "${extra[@]}"
+    run 4 p1f
+    for k in 4 3; do
+      param "p${k}f" ic.hdf5 "out${k}f" "${extra[@]}" "NumFilesPerSnapshot $k"
+      run 4 "p${k}f"
+      grep -q "snapdir_001/snapshot_001.\*.hdf5 ($k files)" "p${k}f.log"
+      test ! -e "out${k}f/snapshot_001.hdf5"
+      for i in $(seq 0 $((k - 1))); do test -s "out${k}f/snapdir_001/snapshot_001.$i.hdf5"; done
+      test ! -e "out${k}f/snapdir_001/snapshot_001.$k.hdf5"
+      "$tool" compare out1f/snapshot_001.hdf5 "out${k}f/snapdir_001/snapshot_001.0.hdf5" 0
+      python3 - "out${k}f/snapdir_001" "$k" out1f/snapshot_001.hdf5 <<'PY'
+import sys, h5py, numpy as np, yt, pynbody
+d, k, single = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+with h5py.File(single) as f:
+    total = [int(x) for x in f["Header"].attrs["NumPart_ThisFile"]]
+    ids = np.sort(np.concatenate([f[f"PartType{t}/ParticleIDs"][:] for t in range(6) if total[t]]))
+this = np.zeros(6, dtype=np.int64)
+for i in range(k):
+    with h5py.File(f"{d}/snapshot_001.{i}.hdf5") as f:
+        h = f["Header"].attrs
+        assert int(h["NumFilesPerSnapshot"]) == k
+        assert [int(x) for x in h["NumPart_Total"]] == total, (i, list(h["NumPart_Total"]))
+        n = np.array([int(x) for x in h["NumPart_ThisFile"]])
+        assert 0 < n.sum() < sum(total), f"piece {i} holds {n.sum()} of {sum(total)} particles"
+        this += n
+assert list(this) == total, (list(this), total)
+ds = yt.load(f"{d}/snapshot_001.0.hdf5")
+ad = ds.all_data()
+assert int(ad["all", "particle_ones"].sum()) == sum(total)
+assert np.array_equal(np.sort(ad["all", "particle_index"].d.astype(np.int64)), ids.astype(np.int64))
+s = pynbody.load(f"{d}/snapshot_001")
+assert len(s) == sum(total) and np.array_equal(np.sort(np.asarray(s["iord"], dtype=np.int64)), ids.astype(np.int64))
+print(f"{k} files: yt and pynbody read {sum(total)} particles")
+PY
+    done
+    # a resumed-from-pieces run: the pieces are valid ICs
+    param pr out4f/snapdir_001/snapshot_001.0.hdf5 outr "${extra[@]/#TimeMax*/TimeMax 0.03}" "TimeBegin 0.026"
+    run 2 pr
+    # more files than ranks is refused before anything is written
+    param pbad ic.hdf5 outbad "${extra[@]}" "NumFilesPerSnapshot 4"
+    if mpirun --oversubscribe -np 2 "$mpsph" run pbad > pbad.log 2>&1; then echo "k = 4 on 2 ranks ran"; exit 1; fi
+    grep -q "NumFilesPerSnapshot: 4 files need at least 4 ranks, and this run has 2" pbad.log
+    test ! -e outbad/snapdir_000
+    ;;
+
   empty_rank)
     # 3 particles on 4 ranks: at least one rank holds nothing.
     "$mpsph_ic" plummer --n 3 --unit-mass 4.62481714628297e38 --output ic.hdf5 > /dev/null

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,10 @@ namespace mpsph::io {
 struct SnapshotInfo {
   double time = 0.0;      // code time (non-comoving runs)
   double box_size = 0.0;  // 0 = not periodic
+  // A piece of a multi-file snapshot: NumFilesPerSnapshot and the counts of
+  // all pieces together (NumPart_Total); empty `total`: this file's counts.
+  int num_files = 1;
+  std::optional<std::array<std::uint64_t, kNumTypes>> total;
   Units units;
   int flag_sfr = 0, flag_cooling = 0, flag_feedback = 0, flag_stellar_age = 0, flag_metals = 0;
   const ParameterSet* params = nullptr;     // written to /Parameters if given

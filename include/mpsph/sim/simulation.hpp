@@ -404,6 +404,7 @@ class Simulation final : private RunAccess {
   std::uint64_t updates_ = 0, gas_updates_ = 0;
   bool started_ = false, finished_ = false;
   int snapshot_number_ = 0;
+  int files_per_snapshot_ = 1;  // NumFilesPerSnapshot
   double last_snapshot_time_ = -std::numeric_limits<double>::infinity();
   double wall_start_ = 0.0;       // when this process started stepping (or resumed)
   double wall_before_resume_ = 0.0;  // wall seconds of the run up to the checkpoint it resumed from
