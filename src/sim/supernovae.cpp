@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "mpsph/core/error.hpp"
 #include "mpsph/domain/collectives.hpp"
@@ -277,6 +278,16 @@ void Simulation::promote_and_reset(std::span<const std::size_t> candidates) {
     double a_new;  // promotion; < 0: noise reset
   };
   std::vector<Decision> decisions;
+  // Only gas with A_j > alpha A_i can be decoupled from i: each node's
+  // largest entropy lets the search skip the cold disc around a cold
+  // candidate, which the search out to kHotSearch h_i otherwise visits
+  // whole. The visits that can count remain, in the same order.
+  std::vector<double> a_node;
+  if (std::any_of(candidates.begin(), candidates.end(), [&](std::size_t i) { return feedback_->reservoir(i) > 0; })) {
+    std::vector<double> a_tree(gas_tree_.n_gas(), -std::numeric_limits<double>::infinity());
+    std::copy_n(a.begin(), std::min(a_tree.size(), s.n_gas()), a_tree.begin());
+    gas_tree_.gas_node_max(a_tree, a_node);
+  }
   for (std::size_t i : candidates) {
     if (!(feedback_->reservoir(i) > 0)) continue;
     const std::size_t w = distributed_ ? replica_.world_index(i) : i;
@@ -287,9 +298,11 @@ void Simulation::promote_and_reset(std::span<const std::size_t> candidates) {
     // Hot environment: neighbours decoupled from i, searched out to
     // kHotSearch h_i until kMinHot are found.
     feedback::HotEnvironment env;
+    const double a_min = decoupled.alpha() * a[w];
+    const auto may_hold_hot = [&](std::size_t n) { return a_node[n] > a_min; };
     for (double r = hsml[w];; r = std::min(2.0 * r, feedback::FeedbackModule::kHotSearch * hsml[w])) {
       env = {};
-      gas_tree_.for_each_in_sphere(s.pos()[w], std::min(r, r_box), [&](std::size_t j, const Vec3&, double) {
+      gas_tree_.for_each_in_sphere_if(s.pos()[w], std::min(r, r_box), may_hold_hot, [&](std::size_t j, const Vec3&, double) {
         if (j >= s.n_gas() || j == w || !decoupled(j, w)) return;
         ++env.count;
         env.entropy += a[j];

@@ -276,6 +276,25 @@ void Tree::update_hmax(std::span<const double> h) {
   }
 }
 
+void Tree::gas_node_max(std::span<const double> value, std::vector<double>& out) const {
+  if (value.size() != n_gas_)
+    throw Error("gas_node_max: " + std::to_string(value.size()) + " values for " + std::to_string(n_gas_) +
+                " gas particles");
+  out.assign(nodes_.size(), -std::numeric_limits<double>::infinity());
+  // Reverse pre-order visits children before parents.
+  for (std::size_t n = nodes_.size(); n-- > 0;) {
+    const Node& nd = nodes_[n];
+    double m = -std::numeric_limits<double>::infinity();
+    if (nd.leaf) {
+      for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k)
+        if (order_[k] < n_gas_) m = std::max(m, value[order_[k]]);
+    } else {
+      for (std::uint32_t c = static_cast<std::uint32_t>(n) + 1; c < nd.next; c = nodes_[c].next) m = std::max(m, out[c]);
+    }
+    out[n] = m;
+  }
+}
+
 void Tree::refit(std::span<const Vec3> pos, std::span<const double> h) {
   const std::size_t n = order_.size();
   if (nodes_.empty() && n == 0 && !pos.empty()) throw Error("tree refit: the tree was never built");

@@ -197,6 +197,17 @@ class Tree {
   template <class F>
   void for_each_in_sphere(const Vec3& x, double r, F&& f) const;
 
+  // for_each_in_sphere without the nodes n (and everything below them) for
+  // which keep(n) is false: for searches whose test a bound per node can
+  // rule out (gas_node_max). The visits that remain come in the same order.
+  template <class Keep, class F>
+  void for_each_in_sphere_if(const Vec3& x, double r, Keep&& keep, F&& f) const;
+
+  // out[n] = the largest value[j] over the gas particles j below node n
+  // (value indexed like the build input, one per gas particle); -inf for a
+  // node without gas.
+  void gas_node_max(std::span<const double> value, std::vector<double>& out) const;
+
   // f(j, dx, r2) for every gas particle j with |x_j - x| < max(h, h_j)
   // (gather + scatter), pruning nodes with their hmax.
   template <class F>
@@ -354,6 +365,18 @@ void Tree::for_each_in_sphere(const Vec3& x, double r, F&& f) const {
     const double d2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
     if (d2 < r2) f(static_cast<std::size_t>(order_[k]), dx, d2);
   });
+}
+
+template <class Keep, class F>
+void Tree::for_each_in_sphere_if(const Vec3& x, double r, Keep&& keep, F&& f) const {
+  const double r2 = r * r;
+  // (a reach of -1 fails every box test: the node is skipped)
+  walk_gas_leaves(x, [&](const SearchNode& nd) { return keep(std::size_t(&nd - search_.data())) ? r2 : -1.0; },
+                  [&](std::uint32_t k) {
+                    const Vec3 dx{wrap(pos_[k][0] - x[0]), wrap(pos_[k][1] - x[1]), wrap(pos_[k][2] - x[2])};
+                    const double d2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                    if (d2 < r2) f(static_cast<std::size_t>(order_[k]), dx, d2);
+                  });
 }
 
 template <class F>

@@ -231,3 +231,53 @@ TEST(Tree, BadInputIsAnError) {
   t.build(TreeInput{one, m1, {}, 0, {}});
   EXPECT_EQ(t.nodes().size(), 1u);
 }
+
+// The pruned search (the promotion test's hot environment): with keep(n) =
+// "the node's largest value exceeds a threshold", it must visit exactly the
+// particles of the full search whose value exceeds it, in the same order,
+// and gas_node_max must bound every gas particle below each node.
+TEST(Tree, SearchPrunedByNodeMaximaKeepsTheQualifyingVisitsInOrder) {
+  for (double box : {0.0, 1.0}) {
+    const Cloud c = make_cloud(6000, 3000, 17, 1.0);
+    Tree t;
+    t.build(input(c), {8, box, false});
+    std::vector<double> value(c.n_gas);
+    std::mt19937_64 rng(5);
+    // mostly "cold" (< 1) with a few hot particles, as in a disc
+    for (double& v : value) v = std::uniform_real_distribution<double>(0, 1)(rng) < 0.02 ? 100.0 : 0.5;
+    std::vector<double> node_max;
+    t.gas_node_max(value, node_max);
+    ASSERT_EQ(node_max.size(), t.nodes().size());
+    for (std::size_t n = 0; n < t.nodes().size(); ++n) {
+      const Node& nd = t.nodes()[n];
+      double m = -std::numeric_limits<double>::infinity();
+      for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k)
+        if (t.order()[k] < c.n_gas) m = std::max(m, value[t.order()[k]]);
+      ASSERT_EQ(node_max[n], m) << "node " << n;
+    }
+    std::size_t skipped_some = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      const Vec3 x = c.pos[std::size_t(trial) * 7];
+      const double r = 0.05 + 0.003 * trial;
+      std::vector<std::size_t> full, pruned;
+      std::size_t visits = 0, pruned_visits = 0;
+      t.for_each_in_sphere(x, r, [&](std::size_t j, const Vec3&, double) {
+        ++visits;
+        if (value[j] > 1.0) full.push_back(j);
+      });
+      t.for_each_in_sphere_if(
+          x, r, [&](std::size_t n) { return node_max[n] > 1.0; },
+          [&](std::size_t j, const Vec3&, double) {
+            ++pruned_visits;
+            if (value[j] > 1.0) pruned.push_back(j);
+          });
+      ASSERT_EQ(pruned, full) << "trial " << trial << " (box " << box << ")";
+      if (pruned_visits < visits) ++skipped_some;
+    }
+    EXPECT_GT(skipped_some, 50u) << "the pruning never skipped a node";
+  }
+  Tree t;
+  t.build(input(make_cloud(100, 50, 3)));
+  std::vector<double> out;
+  EXPECT_THROW(t.gas_node_max(std::vector<double>(7, 0.0), out), Error);
+}
