@@ -207,6 +207,41 @@ PY
     test ! -e outbad/snapdir_000
     ;;
 
+  all_gas_in_one_octant)
+    # Load imbalance (issue 17 item 6): the collapse's dark halo fills the volume, its gas is
+    # compressed 2x into the +x+y+z octant of the particles' bounding cube, where the SPH cost
+    # is. The cost-weighted decomposition must split that octant among the ranks, and 1, 2 and
+    # 4 ranks must agree.
+    make_ic collapse ic0.hdf5
+    python3 - ic0.hdf5 ic.hdf5 <<'PY'
+import sys, shutil, h5py, numpy as np
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    dm, gas = f["PartType1/Coordinates"], f["PartType0/Coordinates"]
+    r = np.abs(dm[:]).max()
+    g = 0.5 * gas[:] + 1.5 * r          # inside [r, 2r]^3
+    gas[...] = g
+    lo = np.minimum(dm[:].min(axis=0), g.min(axis=0)); hi = np.maximum(dm[:].max(axis=0), g.max(axis=0))
+    mid = lo + 0.5 * (hi - lo).max()
+    assert (g > mid).all(), "the gas must lie in one octant of the bounding cube"
+PY
+    mapfile -t extra < <(lines_of collapse)
+    for np in 1 2 4; do
+      param "p$np" ic.hdf5 "out$np" "${extra[@]}"
+      run "$np" "p$np"
+    done
+    for np in 2 4; do
+      "$tool" compare out1/snapshot_001.hdf5 "out$np/snapshot_001.hdf5" 1e-6
+      "$tool" energy out1/energy.txt "out$np/energy.txt" 1e-10
+      # the first lines start from rank 0 with no measured costs; from the fifth on, the
+      # measured cost imbalance (max / mean, before any redecomposition) must stay within
+      # 1 + DomainImbalanceTolerance (0.1): a split by particle count would leave the gas
+      # ranks several times the mean
+      awk -v np="$np" '!/^#/ { n++; if (n > 4 && $4 > 1.1) { print "line " n " on " np " ranks: cost imbalance " $4; bad = 1 } }
+        END { if (n < 20) { print "too few steps: " n; exit 1 } exit bad }' "out$np/domain.txt"
+    done
+    ;;
+
   empty_rank)
     # 3 particles on 4 ranks: at least one rank holds nothing.
     "$mpsph_ic" plummer --n 3 --unit-mass 4.62481714628297e38 --output ic.hdf5 > /dev/null
