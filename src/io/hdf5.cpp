@@ -198,6 +198,23 @@ void read_dataset(hid_t parent, const std::string& name, hid_t mem_type, void* o
     throw Error("HDF5: cannot read dataset " + obj_name(ds.id()));
 }
 
+void read_dataset_rows(hid_t parent, const std::string& name, hid_t mem_type, std::size_t first, std::size_t n,
+                       void* out) {
+  Handle ds(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "cannot open dataset " + name), H5Dclose);
+  Handle file_space(H5Dget_space(ds.id()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(file_space.id());
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(file_space.id(), dims, nullptr);
+  if (rank < 1 || rank > 2 || first + n > dims[0])
+    throw Error("HDF5: rows " + std::to_string(first) + " to " + std::to_string(first + n) + " of dataset " +
+                obj_name(ds.id()) + " do not exist");
+  const hsize_t start[2] = {hsize_t(first), 0}, count[2] = {hsize_t(n), rank == 2 ? dims[1] : 1};
+  H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  Handle mem_space(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (H5Dread(ds.id(), mem_type, mem_space.id(), file_space.id(), H5P_DEFAULT, out) < 0)
+    throw Error("HDF5: cannot read dataset " + obj_name(ds.id()));
+}
+
 std::string library_version() {
   unsigned maj, min, rel;
   H5get_libversion(&maj, &min, &rel);

@@ -60,15 +60,24 @@ void check_units(hid_t file, const std::string& name, const Units& want) {
   }
 }
 
-// Reads dataset `name` of one type group into rows [row0, row0+n) of a column.
+// The rows of one type group a reader takes: `first` and `n` of the
+// group's `total` (all of them unless the read is sliced).
+struct Rows {
+  std::size_t total = 0, first = 0, n = 0;
+};
+
+// Reads rows r.first .. + r.n of dataset `name` of one type group (which
+// must hold r.total rows) to dest.
 template <class T>
-void read_rows(hid_t group, const std::string& where, const std::string& name, hid_t mem, std::size_t n,
+void read_rows(hid_t group, const std::string& where, const std::string& name, hid_t mem, const Rows& r,
                std::size_t cols, T* dest) {
   const h5::DatasetShape s = h5::dataset_shape(group, name);
-  if (s.n != n || s.cols != cols)
+  if (s.n != r.total || s.cols != cols)
     throw Error(where + "/" + name + ": shape (" + std::to_string(s.n) + (s.cols ? "," + std::to_string(s.cols) : "") +
-                ") but expected (" + std::to_string(n) + (cols ? "," + std::to_string(cols) : "") + ")");
-  if (n > 0) h5::read_dataset(group, name, mem, dest);
+                ") but expected (" + std::to_string(r.total) + (cols ? "," + std::to_string(cols) : "") + ")");
+  if (r.n == 0) return;
+  if (r.n == r.total) h5::read_dataset(group, name, mem, dest);
+  else h5::read_dataset_rows(group, name, mem, r.first, r.n, dest);
 }
 
 void ensure_column(ParticleStore& store, const OutputField& f) {
@@ -83,26 +92,26 @@ void ensure_column(ParticleStore& store, const OutputField& f) {
 }
 
 void read_field(hid_t group, const std::string& where, const OutputField& f, ParticleStore& store,
-                std::size_t row0, std::size_t n) {
+                std::size_t row0, const Rows& rows) {
   const std::string& c = f.column_name();
   switch (f.mem) {
     case MemType::Vec3:
-      read_rows(group, where, f.name, H5T_NATIVE_DOUBLE, n, 3, store.get<Vec3>(c).data() + row0);
+      read_rows(group, where, f.name, H5T_NATIVE_DOUBLE, rows, 3, store.get<Vec3>(c).data() + row0);
       break;
     case MemType::Double:
-      read_rows(group, where, f.name, H5T_NATIVE_DOUBLE, n, 0, store.get<double>(c).data() + row0);
+      read_rows(group, where, f.name, H5T_NATIVE_DOUBLE, rows, 0, store.get<double>(c).data() + row0);
       break;
     case MemType::Float:
-      read_rows(group, where, f.name, H5T_NATIVE_FLOAT, n, 0, store.get<float>(c).data() + row0);
+      read_rows(group, where, f.name, H5T_NATIVE_FLOAT, rows, 0, store.get<float>(c).data() + row0);
       break;
     case MemType::U64:
-      read_rows(group, where, f.name, H5T_NATIVE_UINT64, n, 0, store.get<std::uint64_t>(c).data() + row0);
+      read_rows(group, where, f.name, H5T_NATIVE_UINT64, rows, 0, store.get<std::uint64_t>(c).data() + row0);
       break;
     case MemType::U32:
-      read_rows(group, where, f.name, H5T_NATIVE_UINT32, n, 0, store.get<std::uint32_t>(c).data() + row0);
+      read_rows(group, where, f.name, H5T_NATIVE_UINT32, rows, 0, store.get<std::uint32_t>(c).data() + row0);
       break;
     case MemType::U8:
-      read_rows(group, where, f.name, H5T_NATIVE_UINT8, n, 0, store.get<std::uint8_t>(c).data() + row0);
+      read_rows(group, where, f.name, H5T_NATIVE_UINT8, rows, 0, store.get<std::uint8_t>(c).data() + row0);
       break;
   }
 }
@@ -210,11 +219,11 @@ void reject_element_groups(hid_t group, const std::string& where) {
 // one means a broken file: finite and > 0, or 0 (not set, as writers that
 // leave h to the code write it), or absent.
 void check_smoothing_lengths(hid_t group, const std::string& where, const ParticleStore& store,
-                             std::size_t row0, std::size_t n) {
+                             std::size_t row0, const Rows& rows) {
   if (!h5::exists(group, "SmoothingLength")) return;
-  std::vector<double> h(n);
-  read_rows(group, where, "SmoothingLength", H5T_NATIVE_DOUBLE, n, 0, h.data());
-  for (std::size_t i = 0; i < n; ++i)
+  std::vector<double> h(rows.n);
+  read_rows(group, where, "SmoothingLength", H5T_NATIVE_DOUBLE, rows, 0, h.data());
+  for (std::size_t i = 0; i < rows.n; ++i)
     if (!(h[i] >= 0) || !std::isfinite(h[i]))
       throw Error(where + "/SmoothingLength: particle ID " + std::to_string(store.id()[row0 + i]) + " has h = " +
                   std::to_string(h[i]) + " (must be finite and > 0, 0 for not set, or the dataset absent)");
@@ -288,11 +297,20 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
     check_totals(hdr.id(), pieces[0].string(), total);
   }
   if (total[5] > 0) throw Error(path.string() + ": PartType5 (black holes) is not supported by mpsph");
-  reserve_particles(store, total, path.string());
+  // A sliced read takes rows [lo, lo + mine) of each type, in file order.
+  std::array<std::size_t, kNumTypes> lo{}, mine = total;
+  if (opt.slice) {
+    const auto [r, P] = *opt.slice;
+    for (int t = 0; t < kNumTypes; ++t) {
+      lo[t] = std::size_t(std::uint64_t(total[t]) * std::uint64_t(r) / std::uint64_t(P));
+      mine[t] = std::size_t(std::uint64_t(total[t]) * std::uint64_t(r + 1) / std::uint64_t(P)) - lo[t];
+    }
+  }
+  reserve_particles(store, mine, path.string());
   if (total[0] > 0) store.add<double>("InternalEnergy", Family::Gas);
 
   std::array<std::size_t, kNumTypes> begin{};
-  for (int t = 1; t < kNumTypes; ++t) begin[t] = begin[t - 1] + total[t - 1];
+  for (int t = 1; t < kNumTypes; ++t) begin[t] = begin[t - 1] + mine[t - 1];
   const std::size_t star_begin = begin[4];
   std::array<std::size_t, kNumTypes> filled{};
   for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -304,7 +322,10 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
       const std::string where = pieces[k].string() + ":/" + gname;
       if (!h5::exists(file.id(), gname)) throw Error(where + ": group missing although NumPart_ThisFile says " + std::to_string(n));
       h5::Handle g = h5::open_group(file.id(), gname);
-      const std::size_t row = begin[t] + filled[t];
+      // this piece holds the type's rows [filled, filled + n); the reader takes [lo, lo + mine)
+      const std::size_t a = std::max(filled[t], lo[t]), b = std::min(filled[t] + n, lo[t] + mine[t]);
+      const Rows rows{n, a < b ? a - filled[t] : 0, a < b ? b - a : 0};
+      const std::size_t row = begin[t] + (a < b ? a - lo[t] : 0);
       for (const char* must : {"Coordinates", "Velocities", "ParticleIDs"})
         if (!h5::exists(g.id(), must)) throw Error(where + "/" + must + ": dataset missing");
       for (const auto& f : output_fields()) {
@@ -316,16 +337,16 @@ SnapshotInfo read_snapshot(const fs::path& path, ParticleStore& store, const Rea
         if (!core && !opt.read_all_fields && !store.has(f.column_name())) continue;
         ensure_column(store, f);
         const std::size_t r = f.family == Family::All ? row : f.family == Family::Gas ? row : row - star_begin;
-        read_field(g.id(), where, f, store, r, n);
-        if (h_free && f.h != 0) to_internal(f, store, r, n, std::pow(h_run, -f.h));
+        read_field(g.id(), where, f, store, r, rows);
+        if (h_free && f.h != 0) to_internal(f, store, r, rows.n, std::pow(h_run, -f.h));
       }
       if (!opt.read_all_fields) reject_element_groups(g.id(), where);
-      if (t == 0 && !store.has("SmoothingLength")) check_smoothing_lengths(g.id(), where, store, row, n);
+      if (t == 0 && !store.has("SmoothingLength")) check_smoothing_lengths(g.id(), where, store, row, rows);
       if (!h5::exists(g.id(), "Masses")) {
         if (mass_table[t] <= 0)
           throw Error(where + "/Masses: dataset missing and /Header MassTable[" + std::to_string(t) + "] is not > 0");
         const double m = h_free ? mass_table[t] * h_run : mass_table[t];
-        for (std::size_t i = 0; i < n; ++i) store.mass()[row + i] = m;
+        for (std::size_t i = 0; i < rows.n; ++i) store.mass()[row + i] = m;
       }
       if (t == 0 && !h5::exists(g.id(), "InternalEnergy"))
         throw Error(where + "/InternalEnergy: dataset missing (gas needs a specific internal energy)");
@@ -432,7 +453,23 @@ SnapshotInfo read_initial_conditions(const fs::path& path, ParticleStore& store,
   in.read(sig, 8);
   static const char hdf5_sig[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
   if (std::memcmp(sig, hdf5_sig, 8) == 0) return read_snapshot(path, store, opt);
-  return read_gadget_binary(path, store);
+  SnapshotInfo info = read_gadget_binary(path, store);
+  if (opt.slice) {
+    // (one file, read whole: the share is cut out afterwards)
+    const auto [r, P] = *opt.slice;
+    std::vector<std::size_t> others;
+    std::size_t begin = 0;
+    for (int t = 0; t < kNumTypes; ++t) {
+      const std::uint64_t n = store.count(t);
+      const std::size_t lo = std::size_t(n * std::uint64_t(r) / std::uint64_t(P));
+      const std::size_t hi = std::size_t(n * std::uint64_t(r + 1) / std::uint64_t(P));
+      for (std::size_t k = 0; k < n; ++k)
+        if (k < lo || k >= hi) others.push_back(begin + k);
+      begin += n;
+    }
+    if (!others.empty()) store.remove(others);
+  }
+  return info;
 }
 
 }  // namespace mpsph::io

@@ -20,16 +20,10 @@
 
 namespace mpsph::sim {
 
-// Every rank has read the ICs; rank 0 keeps them and the first
-// decomposition deals them out, so every multi-rank run starts with all
-// particles in one rank's domain.
+// Each rank has read its share of the ICs (a slice of each type in file
+// order); the first decomposition sends every particle to its domain.
 void Simulation::distribute_initial_particles() {
   cost_ = &store_.add<std::uint32_t>("DomainCost", Family::All);
-  if (!comm_.root()) {
-    std::vector<std::size_t> all(store_.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    store_.remove(all);
-  }
 }
 
 time::Tick Simulation::next_sync_tick() const {

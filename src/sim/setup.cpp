@@ -4,13 +4,17 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <cstring>
 #include <iterator>
+#include <limits>
+#include <numeric>
 #include <sstream>
 
 #include "mpsph/core/constants.hpp"
 #include "mpsph/core/error.hpp"
 #include "mpsph/core/log.hpp"
 #include "mpsph/core/threads.hpp"
+#include "mpsph/domain/collectives.hpp"
 #include "mpsph/gravity/softening.hpp"
 #include "mpsph/io/snapshot.hpp"
 #include "mpsph/sim/hydro_calls.hpp"
@@ -82,20 +86,33 @@ RunFiles Simulation::run_files() const {
 // that never ends for 10^6 particles), more neighbours wanted than there is gas.
 void Simulation::check_geometry() const {
   const std::string ic = params_.get_string("InitCondFile");
-  Vec3 lo = store_.pos()[0], hi = lo;
-  for (const Vec3& x : store_.pos())
+  const auto n_type = global_counts();
+  const std::uint64_t n_all = std::accumulate(n_type.begin(), n_type.end(), std::uint64_t{0});
+  // The extent of particles [0, n) of every rank.
+  const auto extent_of = [&](std::size_t n, Vec3& lo) {
+    Vec3 hi;
+    lo.fill(std::numeric_limits<double>::infinity());
+    hi.fill(-std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], store_.pos()[i][k]);
+        hi[k] = std::max(hi[k], store_.pos()[i][k]);
+      }
     for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], x[k]);
-      hi[k] = std::max(hi[k], x[k]);
+      lo[k] = comm_.min(lo[k]);
+      hi[k] = comm_.max(hi[k]);
     }
-  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  if (store_.size() > 1 && !(extent > 0))
-    throw Error(ic + ": all " + std::to_string(store_.size()) + " particles sit at the same point (" +
+    return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  };
+  Vec3 lo;
+  const double extent = extent_of(store_.size(), lo);
+  if (n_all > 1 && !(extent > 0))
+    throw Error(ic + ": all " + std::to_string(n_all) + " particles sit at the same point (" +
                 io::fmt_value(lo[0]) + ", " + io::fmt_value(lo[1]) + ", " + io::fmt_value(lo[2]) + ")");
-  if (gravity_on_ && store_.size() > 1) {
+  if (gravity_on_ && n_all > 1) {
     double support = 0;  // the smallest softening support of the types present
     for (int t = 0; t < kNumTypes; ++t)
-      if (store_.count(t) > 0) {
+      if (n_type[t] > 0) {
         const double h = gravity::spline_support(eps_type_[t]);
         support = support > 0 ? std::min(support, h) : h;
       }
@@ -104,23 +121,48 @@ void Simulation::check_geometry() const {
                   "support " + io::fmt_value(support) + " (2.8 x the smallest SofteningComovingClass in use): every "
                   "pair would be softened; scale the ICs or the softenings");
   }
-  if (hydro_on_ && sph_.min_hsml > 0 && store_.n_gas() > 1) {
+  if (hydro_on_ && sph_.min_hsml > 0 && n_type[0] > 1) {
     // (a floor on h above the gas's extent makes every pair neighbours: N^2 loops)
-    Vec3 glo = store_.pos()[0], ghi = glo;
-    for (std::size_t i = 0; i < store_.n_gas(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        glo[k] = std::min(glo[k], store_.pos()[i][k]);
-        ghi[k] = std::max(ghi[k], store_.pos()[i][k]);
-      }
-    const double gas_extent = std::max({ghi[0] - glo[0], ghi[1] - glo[1], ghi[2] - glo[2]});
+    Vec3 glo;
+    const double gas_extent = extent_of(store_.n_gas(), glo);
     if (gas_extent < sph_.min_hsml)
       throw Error(params_.where("MinGasHsmlFractional") + ": the smallest smoothing length " +
                   io::fmt_value(sph_.min_hsml) + " exceeds the extent of the gas (" + io::fmt_value(gas_extent) +
                   "): every gas particle would be every other's neighbour");
   }
-  if (hydro_on_ && sph_.des_num_ngb > double(store_.n_gas()))
+  if (hydro_on_ && sph_.des_num_ngb > double(n_type[0]))
     throw Error(params_.where("DesNumNgb") + ": " + io::fmt_value(sph_.des_num_ngb) + " neighbours wanted, but the "
-                "ICs hold only " + std::to_string(store_.n_gas()) + " gas particles");
+                "ICs hold only " + std::to_string(n_type[0]) + " gas particles");
+}
+
+std::array<std::uint64_t, kNumTypes> Simulation::global_counts() const {
+  std::vector<std::uint64_t> c(kNumTypes);
+  for (int t = 0; t < kNumTypes; ++t) c[std::size_t(t)] = store_.count(t);
+  if (distributed_) comm_.sum_in_place(c);
+  std::array<std::uint64_t, kNumTypes> out{};
+  std::copy(c.begin(), c.end(), out.begin());
+  return out;
+}
+
+// A parallel read checks IDs within each rank's share only: every ID goes
+// to rank ID mod P, which then sees all copies of it.
+void Simulation::check_unique_ids() const {
+  const std::size_t P = std::size_t(comm_.size());
+  std::vector<std::vector<std::uint64_t>> to(P);
+  for (std::uint64_t id : store_.id()) to[std::size_t(id % P)].push_back(id);
+  std::vector<std::uint64_t> flat, bytes(P);
+  for (std::size_t r = 0; r < P; ++r) {
+    flat.insert(flat.end(), to[r].begin(), to[r].end());
+    bytes[r] = to[r].size() * sizeof(std::uint64_t);
+  }
+  const auto got = domain::exchange_bytes(std::as_bytes(std::span(flat)), bytes, comm_);
+  std::vector<std::uint64_t> ids(got.size() / sizeof(std::uint64_t));
+  if (!ids.empty()) std::memcpy(ids.data(), got.data(), got.size());
+  std::sort(ids.begin(), ids.end());
+  const auto dup = std::adjacent_find(ids.begin(), ids.end());
+  if (dup != ids.end())
+    throw Error(params_.get_string("InitCondFile") + ": ParticleIDs: the ID " + std::to_string(*dup) +
+                " is given to more than one particle");
 }
 
 void Simulation::on_store_changed() {
@@ -232,7 +274,18 @@ void Simulation::read_initial_conditions() {
   io::ReadOptions opt;
   opt.expect_units = &units_;
   opt.read_all_fields = false;
+  // Several ranks read a share each (docs/mpi.md); the first decomposition
+  // then sends every particle to its domain.
+  if (distributed_) opt.slice = std::pair{comm_.rank(), comm_.size()};
   const io::SnapshotInfo info = io::read_initial_conditions(p.get_string("InitCondFile"), store_, opt);
+  if (distributed_) check_unique_ids();
+  const auto n_type = global_counts();
+  if (distributed_) {
+    const std::uint64_t largest = comm_.max(std::uint64_t(store_.size()));
+    log::info("initial conditions: " + std::to_string(comm_.size()) + " ranks read a share each, the largest " +
+              std::to_string(largest) + " of " + std::to_string(std::accumulate(n_type.begin(), n_type.end(), std::uint64_t{0})) +
+              " particles");
+  }
   if (info.box_size > 0 && std::abs(info.box_size - box_size_) > 1e-9 * info.box_size)
     throw Error(p.get_string("InitCondFile") + ": the ICs are for a periodic box of side " +
                 std::to_string(info.box_size) + " but BoxSize is " + std::to_string(box_size_) + " in " + p.source());
@@ -243,7 +296,8 @@ void Simulation::read_initial_conditions() {
         x -= box_size_ * std::floor(x / box_size_);
       }
   }
-  if (store_.size() == 0) throw Error(p.get_string("InitCondFile") + ": the ICs contain no particles");
+  if (std::accumulate(n_type.begin(), n_type.end(), std::uint64_t{0}) == 0)
+    throw Error(p.get_string("InitCondFile") + ": the ICs contain no particles");
 
   // Softening of each type from its class (GADGET-4 parameter names); the
   // per-particle arrays follow the store (on_store_changed).
@@ -252,22 +306,24 @@ void Simulation::read_initial_conditions() {
     const long c = p.get_int("SofteningClassOfPartType" + std::to_string(t));
     const std::string key = "SofteningComovingClass" + std::to_string(c);
     eps_type[t] = p.get_double(key);
-    if (store_.count(t) == 0) continue;
+    if (n_type[t] == 0) continue;
     if (gravity_on_ && !(eps_type[t] > 0))
-      throw Error(p.source() + ": " + key + ": must be > 0, because the ICs hold " + std::to_string(store_.count(t)) +
+      throw Error(p.source() + ": " + key + ": must be > 0, because the ICs hold " + std::to_string(n_type[t]) +
                   " particles of type " + std::to_string(t) + " (softening class " + std::to_string(c) + ")");
     const double maxphys = p.get_double("SofteningMaxPhysClass" + std::to_string(c));
     if (maxphys > 0 && std::abs(maxphys - eps_type[t]) > 1e-12 * eps_type[t])
       throw Error(p.source() + ": SofteningMaxPhysClass" + std::to_string(c) +
                   ": in non-comoving runs it must equal SofteningComovingClass" + std::to_string(c) + " (or be 0)");
   }
-  hydro_on_ = store_.n_gas() > 0;
+  hydro_on_ = n_type[0] > 0;
   if (hydro_on_) {
     if (const double T = p.get_double("InitGasTemp"); T > 0) {
       auto& u = store_.get<double>(sph::field::internal_energy);
       std::fill(u.begin(), u.end(), units_.gas_u(T));
     }
-    sph_.mean_gas_mass = sph::mean_gas_mass(store_);
+    double m_gas = 0;
+    for (std::size_t i = 0; i < store_.n_gas(); ++i) m_gas += store_.mass()[i];
+    sph_.mean_gas_mass = distributed_ ? comm_.sum(m_gas) / double(n_type[0]) : sph::mean_gas_mass(store_);
     const double eps_gas = eps_type[0];
     sph_.min_hsml = p.get_double("MinGasHsmlFractional") * eps_gas;
   }
@@ -302,9 +358,10 @@ void Simulation::add_fields() {
 std::string Simulation::summary() const {
   std::ostringstream o;
   o << "particles:";
+  const auto n_type = global_counts();  // (collective: every rank builds the summary)
   static const char* names[kNumTypes] = {"gas", "halo", "disk", "bulge", "stars", "bndry"};
   for (int t = 0; t < kNumTypes; ++t)
-    if (store_.count(t)) o << " " << store_.count(t) << " " << names[t];
+    if (n_type[t]) o << " " << n_type[t] << " " << names[t];
   o << "; modules: " << (gravity_on_ ? "gravity (tree" + std::string(grav_.quadrupole ? ", quadrupole" : "") + ") " : "")
     << (hydro_on_ ? "sph " : "") << (decoupling_.on ? "decoupling(alpha=" + std::to_string(decoupling_.alpha) + ") " : "");
   for (const auto& m : modules_) o << m->name() << " ";

@@ -21,7 +21,7 @@ target_compile_options(mpi_tool PRIVATE ${MPSPH_WARNINGS})
 if(MPSPH_MPIRUN AND MPSPH_MPI_TESTS)
   foreach(c sedov_ranks_agree plummer_ranks_agree collapse_ranks_agree multiphase_cooling_ranks_agree
             starform_enrichment_ranks_agree feedback_ranks_agree threads_agree same_ranks_bit_identical
-            snapshot_across_rank_counts multi_file_snapshots all_gas_in_one_octant empty_rank border_crossing all_start_on_one_rank error_on_rank_2)
+            snapshot_across_rank_counts multi_file_snapshots all_gas_in_one_octant empty_rank border_crossing parallel_ic_read error_on_rank_2)
     add_test(NAME mpi.${c}
              COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/mpi_test.sh ${c} $<TARGET_FILE:mpsph> $<TARGET_FILE:mpsph-ic>
                      $<TARGET_FILE:mpi_tool> ${CMAKE_CURRENT_BINARY_DIR}/mpi/${c})

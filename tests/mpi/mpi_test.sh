@@ -271,15 +271,36 @@ PY
     "$tool" energy out1/energy.txt out4/energy.txt 1e-10
     ;;
 
-  all_start_on_one_rank)
-    # Every multi-rank run starts with all particles on rank 0 (domain.txt
-    # step 0); the first decomposition deals them out.
+  parallel_ic_read)
+    # Each rank reads its share of the ICs (issue 17 item 3): no rank holds them all at start-up;
+    # shares that cut across the pieces of a multi-file snapshot give the same run on 1, 2 and 3
+    # ranks; a duplicate ID split between two ranks' shares is still found.
     make_ic plummer ic.hdf5
     mapfile -t extra < <(lines_of plummer)
     param p4 ic.hdf5 out4 "${extra[@]}"
     run 4 p4
-    awk '!/^#/ && $1 == 0 { if ($3 < 1400) { print "only " $3 " particles left rank 0"; exit 1 } else print "moved at start: " $3 }' out4/domain.txt
-    grep -q '^0 ' out4/domain.txt
+    grep -q "initial conditions: 4 ranks read a share each, the largest 500 of 2000 particles" p4.log
+    awk '!/^#/ && $1 == 0 { if ($3 < 1000) { print "only " $3 " particles moved at the first decomposition"; exit 1 } else print "moved at start: " $3 }' out4/domain.txt
+    param pp ic.hdf5 outp "${extra[@]/#TimeMax*/TimeMax 0.01}" "NumFilesPerSnapshot 3"
+    run 3 pp
+    for np in 1 2 3; do
+      param "q$np" outp/snapdir_001/snapshot_001.0.hdf5 "outq$np" "${extra[@]/#TimeMax*/TimeMax 0.02}" "TimeBegin 0.01"
+      run "$np" "q$np"
+    done
+    for np in 2 3; do
+      "$tool" compare outq1/snapshot_001.hdf5 "outq$np/snapshot_001.hdf5" 1e-6
+      "$tool" energy outq1/energy.txt "outq$np/energy.txt" 1e-10
+    done
+    python3 - ic.hdf5 dup.hdf5 <<'PY'
+import sys, shutil, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    ids = f["PartType1/ParticleIDs"]
+    ids[len(ids) - 1] = ids[0]          # first and last particle: different ranks' shares
+PY
+    param pd dup.hdf5 outd "${extra[@]}"
+    if mpirun --oversubscribe -np 2 "$mpsph" run pd > pd.log 2>&1; then echo "duplicate IDs were not found"; exit 1; fi
+    grep -q "dup.hdf5: ParticleIDs: the ID .* is given to more than one particle" pd.log
     ;;
 
   error_on_rank_2)

@@ -78,6 +78,9 @@ DatasetShape dataset_shape(hid_t parent, const std::string& name);
 std::size_t dataset_storage_bytes(hid_t parent, const std::string& name);
 // Reads the whole dataset converted to mem_type (HDF5 converts float<->double).
 void read_dataset(hid_t parent, const std::string& name, hid_t mem_type, void* out);
+// Rows [first, first + n) of a 1-D or 2-D dataset (every column), converted.
+void read_dataset_rows(hid_t parent, const std::string& name, hid_t mem_type, std::size_t first, std::size_t n,
+                       void* out);
 
 std::string library_version();
 

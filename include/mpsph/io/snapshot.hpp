@@ -41,6 +41,11 @@ void write_snapshot(const std::filesystem::path& path, const ParticleStore& stor
 struct ReadOptions {
   const Units* expect_units = nullptr;  // abort if the file's /Units differ
   bool read_all_fields = true;          // also read every table field present (restart/round trip)
+  // {rank, ranks}: read only this rank's share of each type (rows
+  // [N r / P, N (r + 1) / P) in file order) for a parallel start; every
+  // piece's header and datasets are still checked. The duplicate-ID check
+  // then sees this share only (the caller checks across ranks).
+  std::optional<std::pair<int, int>> slice;
 };
 
 // Reads an HDF5 snapshot or IC into `store` (reset to the file's counts),

@@ -118,7 +118,7 @@ class Simulation final : private RunAccess {
   std::uint64_t steps() const { return steps_; }
   std::uint64_t woken() const { return n_woken_; }  // wake-ups so far (this rank)
   bool finished() const { return finished_; }
-  std::string summary() const;
+  std::string summary() const;  // collective on several ranks
   // What the set-up found legal but probably not meant (mpsph check prints them, a run logs them).
   const std::vector<std::string>& warnings() const { return warnings_; }
   ParticleStore& particles() { return store_; }
@@ -161,6 +161,9 @@ class Simulation final : private RunAccess {
   void add_fields();
   void create_modules(const ModuleCatalog& catalog);
   void check_geometry() const;
+  // Particles of each type on all ranks together (collective on several ranks).
+  std::array<std::uint64_t, kNumTypes> global_counts() const;
+  void check_unique_ids() const;  // collective
   RunFiles run_files() const;  // what the run writes into OutputDir
   // the step's pieces (step.cpp)
   void start_up();
