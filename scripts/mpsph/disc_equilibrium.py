@@ -20,6 +20,11 @@ angular momentum):
   first snapshot's stars inside 4 R_d(0) (equal counts, so each has the same
   Poisson noise, sqrt(20/N_disc)).
 
+Reported, not checked (CSV columns): the dark halo's (type 1) mass within
+10 h^-1 kpc of the disc centre (``halo_mass_10``, 10^10 h^-1 M☉), and the
+disc stars' mean radial velocity in 2 h^-1 kpc annuli to 10 (``vr_0_2`` …,
+km/s), which show a contracting halo and a breathing disc.
+
 The check (``--check``: exit 1 if any fails) compares the last snapshot with the
 first; the limits are those of issue 16 and two stated here before any run was
 measured: |ΔR_d/R_d| ≤ 0.10, |Δz0/z0| ≤ 0.10, |ΔV_c/V_c| ≤ 0.05 in every annulus
@@ -48,6 +53,9 @@ ATANH_HALF = float(np.arctanh(0.5))  # median |z| / z0 of a sech²(z/z0) layer
 LIMITS = {"scale_length": 0.10, "scale_height": 0.10, "rotation_curve": 0.05, "bar": 0.10, "ring": 0.25}
 VC_RMAX = 15.0  # h^-1 kpc: the rotation curve is checked inside this radius
 VC_EDGES = np.arange(1.0, VC_RMAX + 0.5, 1.0)
+HALO_TYPE = 1
+HALO_RADIUS = 10.0  # h^-1 kpc
+VR_EDGES = np.arange(0.0, 10.5, 2.0)
 
 
 @dataclass
@@ -58,6 +66,8 @@ class DiscState:
     bar_a2: float
     vc: np.ndarray  # km/s in the VC_EDGES annuli
     sigma: np.ndarray  # Σ in the equal-count annuli of the first snapshot
+    halo_mass: float = float("nan")  # type-1 mass within HALO_RADIUS of the disc centre
+    mean_vr: np.ndarray = field(default_factory=lambda: np.zeros(0))  # km/s in the VR_EDGES annuli
     profile_r: np.ndarray = field(default_factory=lambda: np.zeros(0))
     profile_sigma: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
@@ -83,7 +93,7 @@ def disc_frame_of(snap):
     axis = angular_momentum_axis(pos, vel, m, centre=c, vcentre=vc, rmax=np.quantile(r, 0.9))
     x, v = disc_frame(pos, vel, c, axis, vcentre=vc)
     _, a = disc_frame(pos, d["Acceleration"], c, axis)
-    return x, v, a, m
+    return x, v, a, m, c
 
 
 def half_mass_scale_length(R, m) -> float:
@@ -102,7 +112,7 @@ def geometry(x, m) -> Geometry:
 
 
 def measure(snap, geo: Geometry) -> DiscState:
-    x, _, a, m = disc_frame_of(snap)
+    x, v, a, m, centre = disc_frame_of(snap)
     R = cylindrical_radius(x)
     rd = half_mass_scale_length(R, m)
     z0 = float(np.median(np.abs(x[R < geo.r_out, 2]))) / ATANH_HALF
@@ -122,9 +132,20 @@ def measure(snap, geo: Geometry) -> DiscState:
     pm, _ = np.histogram(R, bins=prof_edges, weights=m)
     area = np.pi * (prof_edges[1:] ** 2 - prof_edges[:-1] ** 2)
     t_gyr = snap.units.time_in_gyr(snap.time) / snap.hubble
+    halo_mass = float("nan")
+    if HALO_TYPE in snap.particles:
+        h = snap[HALO_TYPE]
+        near = np.linalg.norm(h["Coordinates"] - centre, axis=1) < HALO_RADIUS
+        halo_mass = float(np.sum(h["Masses"][near]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v_r = (x[:, 0] * v[:, 0] + x[:, 1] * v[:, 1]) / R
+        vr_sum, _ = np.histogram(R, bins=VR_EDGES, weights=np.where(R > 0, v_r, 0.0))
+        vr_n, _ = np.histogram(R, bins=VR_EDGES)
+        mean_vr = vr_sum / vr_n
     return DiscState(time_gyr=float(t_gyr), scale_length=rd, scale_height=z0, bar_a2=a2, vc=vc,
                      sigma=ring_mass / (np.pi * (e[1:] ** 2 - e[:-1] ** 2)),
-                     profile_r=0.5 * (prof_edges[1:] + prof_edges[:-1]), profile_sigma=pm / area)
+                     profile_r=0.5 * (prof_edges[1:] + prof_edges[:-1]), profile_sigma=pm / area,
+                     halo_mass=halo_mass, mean_vr=mean_vr)
 
 
 def ring_strength(first: DiscState, s: DiscState) -> float:
@@ -160,12 +181,13 @@ def analyse(run_dir) -> list[DiscState]:
 
 
 COLUMNS = ["time_gyr", "scale_length", "scale_height", "bar_a2", "ring"] + [
-    f"vc_{lo:g}_{hi:g}" for lo, hi in zip(VC_EDGES[:-1], VC_EDGES[1:])]
+    f"vc_{lo:g}_{hi:g}" for lo, hi in zip(VC_EDGES[:-1], VC_EDGES[1:])] + ["halo_mass_10"] + [
+    f"vr_{lo:g}_{hi:g}" for lo, hi in zip(VR_EDGES[:-1], VR_EDGES[1:])]
 
 
 def rows(states: list[DiscState]) -> list[list]:
-    return [[s.time_gyr, s.scale_length, s.scale_height, s.bar_a2, ring_strength(states[0], s), *s.vc]
-            for s in states]
+    return [[s.time_gyr, s.scale_length, s.scale_height, s.bar_a2, ring_strength(states[0], s), *s.vc,
+             s.halo_mass, *s.mean_vr] for s in states]
 
 
 def plot(states: list[DiscState], out_png, title: str) -> None:

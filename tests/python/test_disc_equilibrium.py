@@ -132,3 +132,35 @@ def test_the_frame_is_found_for_a_tilted_moving_offset_disc(tmp_path):
 def test_a_folder_without_snapshots_is_a_clear_error(tmp_path, capsys):
     assert deq.main([str(tmp_path)]) == 2
     assert "at least two snapshots" in capsys.readouterr().err
+
+
+def test_the_halo_mass_near_the_centre_and_the_discs_radial_drift_are_reported(tmp_path):
+    # 10 halo particles of mass 2 at 3 kpc and 10 of mass 5 at 30 kpc from the disc centre;
+    # the second snapshot's stars move outward at 12 km/s inside 4 kpc, inward at 7 beyond
+    def write_with_halo(k, pos, vel, acc, time):
+        u = np.random.default_rng(k).normal(size=(20, 3))
+        u /= np.linalg.norm(u, axis=1)[:, None]
+        halo = u * np.r_[np.full(10, 3.0), np.full(10, 30.0)][:, None]
+        fields = {2: {"Coordinates": pos, "Velocities": vel, "Acceleration": acc,
+                      "Masses": np.full(N, 1.5e-4), "ParticleIDs": np.arange(1, N + 1, dtype=np.uint64)},
+                  1: {"Coordinates": halo, "Velocities": np.zeros((20, 3)),
+                      "Masses": np.r_[np.full(10, 2.0), np.full(10, 5.0)],
+                      "ParticleIDs": np.arange(N + 1, N + 21, dtype=np.uint64)}}
+        write_synthetic_snapshot(tmp_path / f"snapshot_{k:03d}.hdf5", n_gas=10, n_dm=20, n_star=0,
+                                 fields=fields, time=time, code_units=True)
+
+    write_with_halo(0, *disc(1), time=0.0)
+    pos, vel, acc = disc(2)
+    R = np.hypot(pos[:, 0], pos[:, 1])
+    drift = np.where(R < 4.0, 12.0, -7.0)
+    vel[:, :2] += drift[:, None] * pos[:, :2] / R[:, None]
+    write_with_halo(1, pos, vel, acc, time=0.35795)
+    deq.main([str(tmp_path), "--output", str(tmp_path / "deq")])
+    with open(tmp_path / "deq.csv") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        assert float(r["halo_mass_10"]) == pytest.approx(20.0)
+    # circular orbits: zero, up to the frame's bulk-velocity estimate from the sampled stars
+    assert abs(float(rows[0]["vr_0_2"])) < 0.1 and abs(float(rows[0]["vr_8_10"])) < 0.1
+    assert float(rows[1]["vr_0_2"]) == pytest.approx(12.0, abs=0.5)
+    assert float(rows[1]["vr_8_10"]) == pytest.approx(-7.0, abs=0.5)
