@@ -301,6 +301,27 @@ PY
     param pd dup.hdf5 outd "${extra[@]}"
     if mpirun --oversubscribe -np 2 "$mpsph" run pd > pd.log 2>&1; then echo "duplicate IDs were not found"; exit 1; fi
     grep -q "dup.hdf5: ParticleIDs: the ID .* is given to more than one particle" pd.log
+    # a GADGET-2 binary IC (format 1, read whole and cut to each rank's share) gives the same run
+    python3 - ic.hdf5 ic.gadget <<'PY'
+import sys, struct, h5py, numpy as np
+with h5py.File(sys.argv[1]) as f:
+    pos = f["PartType1/Coordinates"][:].astype("<f4"); vel = f["PartType1/Velocities"][:].astype("<f4")
+    ids = f["PartType1/ParticleIDs"][:].astype("<u4"); mass = f["PartType1/Masses"][:].astype("<f4")
+n = [0, len(ids), 0, 0, 0, 0]
+head = struct.pack("<6i6dddii6iiiddddii6ii", *n, *[0.0] * 6, 0.0, 0.0, 0, 0, *n, 0, 1, 0.0, 0.0, 0.0, 1.0,
+                   0, 0, *[0] * 6, 0)
+head += b"\0" * (256 - len(head))
+with open(sys.argv[2], "wb") as out:
+    for block in (head, pos.tobytes(), vel.tobytes(), ids.tobytes(), mass.tobytes()):
+        out.write(struct.pack("<i", len(block)) + block + struct.pack("<i", len(block)))
+PY
+    for np in 1 2; do
+      param "g$np" ic.gadget "outg$np" "${extra[@]}"
+      run "$np" "g$np"
+    done
+    grep -q "initial conditions: 2 ranks read a share each, the largest 1000 of 2000 particles" g2.log
+    "$tool" compare outg1/snapshot_001.hdf5 outg2/snapshot_001.hdf5 1e-6
+    "$tool" energy outg1/energy.txt outg2/energy.txt 1e-10
     ;;
 
   error_on_rank_2)
